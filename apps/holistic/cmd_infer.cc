@@ -1,0 +1,140 @@
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "inference/convert.h"
+#include "inference/infer.h"
+#include "scene/io.h"
+
+#ifndef HOLISTIC_VERSION
+#define HOLISTIC_VERSION "0.0.0"
+#endif
+
+namespace holistic::cli {
+namespace {
+
+struct InferArgs {
+  std::string input, output, trace, config;
+  std::uint64_t seed = 1;
+  bool seed_given = false;
+  bool no_hoi = false, no_physics = false, quiet = false;
+};
+
+void print_summary(const InferResult& r, std::ostream& out) {
+  const InferReport& rep = r.report;
+  char line[256];
+  out << "energy (unweighted)      before        after\n";
+  for (int t = 0; t < kNumTerms; ++t) {
+    std::snprintf(line, sizeof line, "  %-18s %12.4f %12.4f\n", std::string(term_name(t)).c_str(),
+                  rep.terms_before[t], rep.terms_after[t]);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "  %-18s %12.4f %12.4f   (%lld proposals)\n", "total (weighted)",
+                rep.total_before, rep.total_after, static_cast<long long>(rep.proposals));
+  out << line;
+  for (const auto& o : r.scene.objects) {
+    if (!o.box3d) continue;
+    const YawBox& b = *o.box3d;
+    std::snprintf(line, sizeof line,
+                  "  object %-6s %-12s centre (%6.2f %6.2f %6.2f) m  size (%5.2f %5.2f %5.2f) m  "
+                  "yaw %6.1f deg%s\n",
+                  o.id.c_str(), o.label.c_str(), b.center.x(), b.center.y(), b.center.z(),
+                  b.size.x(), b.size.y(), b.size.z(), b.yaw * 180 / M_PI,
+                  o.source == "top_down" ? "  [top-down]" : "");
+    out << line;
+  }
+  for (const auto& h : r.scene.humans) {
+    if (!h.pose) continue;
+    const Vec3& p = h.pose->pelvis_in_world;
+    std::snprintf(line, sizeof line, "  human  %-6s pelvis (%6.2f %6.2f %6.2f) m  yaw %6.1f deg  scale %.3f\n",
+                  h.id.c_str(), p.x(), p.y(), p.z(), h.pose->yaw * 180 / M_PI, h.pose->scale);
+    out << line;
+  }
+  for (const auto& e : r.scene.hoi)
+    out << "  hoi    " << e.human << " " << e.action << " " << e.object << "\n";
+}
+
+int run_infer(const InferArgs& a) {
+  Scene scene;
+  try {
+    scene = read_scene_file(a.input);
+  } catch (const InputError& e) {
+    std::cerr << "holistic infer: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  InferOptions options;
+  if (!a.config.empty()) {
+    std::ifstream in(a.config);
+    if (!in) {
+      std::cerr << "holistic infer: " << a.config << ": cannot open the config file\n";
+      return kExitBadInput;
+    }
+    try {
+      options.update_from_json(nlohmann::json::parse(in));
+    } catch (const nlohmann::json::parse_error& e) {
+      std::cerr << "holistic infer: " << a.config << ": not JSON: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "holistic infer: " << a.config << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (a.seed_given) options.seed = a.seed;
+  if (a.no_hoi) options.use_hoi = false;
+  if (a.no_physics) options.use_physics = false;
+  options.record_trace = !a.trace.empty();
+  std::string why;
+  if (!options.validate(&why)) {
+    std::cerr << "holistic infer: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
+    return kExitBadInput;
+  }
+  InferResult result;
+  try {
+    result = infer(scene, options);
+  } catch (const SceneNotReady& e) {
+    std::cerr << "holistic infer: " << a.input << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
+  try {
+    if (!a.trace.empty()) write_text_atomic(a.trace, trace_csv(result.report.trace));
+    write_scene_file(a.output, result.scene);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "holistic infer: " << e.what() << "\n";
+    if (!a.trace.empty()) std::remove(a.trace.c_str());
+    return kExitBadInput;
+  }
+  if (!a.quiet) {
+    print_summary(result, std::cout);
+    std::cout << "wrote " << a.output << (a.trace.empty() ? "" : " and " + a.trace) << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner register_infer(CLI::App& app) {
+  auto a = std::make_shared<InferArgs>();
+  app.add_option("input", a->input, "Scene document with 2D observations and a rough 3D state")
+      ->required();
+  app.add_option("-o,--output", a->output, "Where to write the optimised scene document")->required();
+  app.add_option("--seed", a->seed, "Random seed (default 1); same input and seed, same output")
+      ->each([a](const std::string&) { a->seed_given = true; });
+  app.add_flag("--no-hoi", a->no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
+  app.add_flag("--no-physics", a->no_physics, "Ablation: no support or collision energy");
+  app.add_option("--trace", a->trace, "Write the annealing trace (energy per accepted proposal) as CSV");
+  app.add_option("--config", a->config,
+                 "JSON file of inference options (schedule, steps, weights); see docs/inference.md");
+  app.add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  app.footer(
+      "The output is the input document with every object's box3d, every person's joints3d,\n"
+      "the camera's cam_from_world (and pitch, roll), the layout, relations (support, hoi)\n"
+      "and energy filled in. It is written atomically: a failed run leaves no output file.\n"
+      "Example: holistic infer examples/demo/scene.json -o out.json --seed 7 --trace trace.csv");
+  return [a]() { return run_infer(*a); };
+}
+
+}  // namespace holistic::cli

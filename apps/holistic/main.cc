@@ -1,0 +1,49 @@
+// `holistic`: a thin dispatcher from subcommand to its runner (commands.h).
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "commands.h"
+
+#ifndef HOLISTIC_VERSION
+#define HOLISTIC_VERSION "0.0.0"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace holistic::cli;
+  CLI::App app{
+      "holistic " HOLISTIC_VERSION " - single-view 3D holistic++ scene understanding.\n"
+      "Recovers camera, room layout, 3D objects and 3D people with their relations from one\n"
+      "image's 2D detections and keypoints, by MCMC over a physics + interaction + 2D energy.\n"
+      "Documents follow docs/scene-format.md (holistic-scene/1).",
+      "holistic"};
+  app.set_version_flag("--version", "holistic " HOLISTIC_VERSION);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 success, 1 internal failure, 2 bad input or usage.\n"
+             "Run `holistic <command> --help` for a command's options.");
+  std::map<CLI::App*, Runner> runners;
+  auto add = [&](const char* name, const char* about, Runner (*reg)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, about);
+    runners[sub] = reg(*sub);
+  };
+  add("infer", "Optimise a scene's 3D parse graph by four-phase MCMC joint inference", register_infer);
+  add("validate", "Check a scene document against the format and report what it holds",
+      register_validate);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  for (auto& [sub, run] : runners) {
+    if (sub->parsed()) {
+      try {
+        return run();
+      } catch (const std::exception& e) {
+        std::cerr << "holistic: internal error: " << e.what() << "\n";
+        return kExitInternal;
+      }
+    }
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,175 @@
+#include "energy/collision.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace holistic {
+namespace {
+
+constexpr int kMaxCellsPerSide = 64;
+
+double parts_overlap(const HumanGeometry& h, const YawBox& box) {
+  if (h.top_z <= box.bottom_z() || box.top_z() <= h.bottom_z) return 0.0;
+  const double dx = h.bound_center.x() - box.center.x(), dy = h.bound_center.y() - box.center.y();
+  const double r = h.bound_radius + box.footprint_radius();
+  if (dx * dx + dy * dy >= r * r) return 0.0;
+  double v = 0.0;
+  for (const YawBox& p : h.parts) v += intersection_volume(p, box);
+  return v;
+}
+
+}  // namespace
+
+void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
+  problem_ = &problem;
+  const int no = problem.num_objects();
+  num_entities_ = no + problem.num_humans();
+  exempt_.assign(static_cast<size_t>(num_entities_) * num_entities_, 0);
+  for (int a = 0; a < num_entities_; ++a) {
+    for (int b = 0; b < num_entities_; ++b) {
+      bool ex = (a == b);
+      if (a < no && b < no) ex = ex || problem.objects[a].container || problem.objects[b].container;
+      if (a >= no && b >= no) ex = true;  // the paper penalises no human-human overlap
+      if (a < no && b >= no) ex = ex || problem.interacts(b - no, a);
+      if (a >= no && b < no) ex = ex || problem.interacts(a - no, b);
+      exempt_[static_cast<size_t>(a) * num_entities_ + b] = ex;
+    }
+  }
+
+  // Grid over the room (plus a margin); entities outside it land in the border cells,
+  // which keeps every overlap query correct.
+  const StateView view(state);
+  const YawBox& L = state.layout;
+  const double r = L.footprint_radius() + 1.0;
+  origin_x_ = L.center.x() - r;
+  origin_y_ = L.center.y() - r;
+  const double span = 2.0 * r;
+  cell_m_ = std::max(0.5, span / kMaxCellsPerSide);
+  nx_ = ny_ = std::clamp(static_cast<int>(std::ceil(span / cell_m_)), 1, kMaxCellsPerSide);
+  cells_.assign(static_cast<size_t>(nx_) * ny_, {});
+  for (auto& c : cells_) c.reserve(num_entities_);
+  stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
+  stamp_.assign(num_entities_, 0);
+  query_ = 0;
+  for (int e = 0; e < num_entities_; ++e) insert(e, entity_bounds(view, e));
+}
+
+CollisionTerm::Bounds CollisionTerm::entity_bounds(const StateView& view, int e) const {
+  const int no = problem_->num_objects();
+  if (e < no) {
+    const YawBox& b = view.object(e);
+    const double r = b.footprint_radius();
+    return {b.center.x() - r, b.center.y() - r, b.center.x() + r, b.center.y() + r};
+  }
+  const HumanGeometry& h = view.human(e - no);
+  const double r = h.bound_radius;
+  return {h.bound_center.x() - r, h.bound_center.y() - r, h.bound_center.x() + r,
+          h.bound_center.y() + r};
+}
+
+void CollisionTerm::cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* j1) const {
+  auto cell = [&](double v, double o, int n) {
+    const double t = std::floor((v - o) / cell_m_);
+    if (!(t >= 0)) return 0;  // also catches NaN
+    return t >= n - 1 ? n - 1 : static_cast<int>(t);
+  };
+  *i0 = cell(b.x0, origin_x_, nx_);
+  *i1 = cell(b.x1, origin_x_, nx_);
+  *j0 = cell(b.y0, origin_y_, ny_);
+  *j1 = cell(b.y1, origin_y_, ny_);
+}
+
+void CollisionTerm::insert(int e, const Bounds& b) {
+  int i0, j0, i1, j1;
+  cell_range(b, &i0, &j0, &i1, &j1);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) cells_[static_cast<size_t>(j) * nx_ + i].push_back(e);
+  stored_bounds_[e] = b;
+}
+
+void CollisionTerm::remove(int e) {
+  int i0, j0, i1, j1;
+  cell_range(stored_bounds_[e], &i0, &j0, &i1, &j1);
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      auto& c = cells_[static_cast<size_t>(j) * nx_ + i];
+      auto it = std::find(c.begin(), c.end(), e);
+      if (it != c.end()) {
+        *it = c.back();
+        c.pop_back();
+      }
+    }
+  }
+}
+
+int CollisionTerm::entity_of(NodeId node) const {
+  if (problem_->is_object_node(node)) return problem_->object_index(node);
+  if (problem_->is_human_node(node)) return problem_->num_objects() + problem_->human_index(node);
+  return -1;
+}
+
+double CollisionTerm::pair_volume(const StateView& view, int a, int b) const {
+  if (exempt_[static_cast<size_t>(a) * num_entities_ + b]) return 0.0;
+  const int no = problem_->num_objects();
+  if (a >= no) std::swap(a, b);  // a is an object from here on
+  if (b < no) return intersection_volume(view.object(a), view.object(b));
+  return parts_overlap(view.human(b - no), view.object(a));
+}
+
+double CollisionTerm::outside_volume(const StateView& view, int e) const {
+  const int no = problem_->num_objects();
+  if (e < no) return volume_outside(view.object(e), view.layout());
+  double v = 0.0;
+  for (const YawBox& p : view.human(e - no).parts) v += volume_outside(p, view.layout());
+  return v;
+}
+
+double CollisionTerm::value(const StateView& view) const {
+  double sum = 0.0;
+  for (int a = 0; a < num_entities_; ++a) {
+    sum += outside_volume(view, a);
+    for (int b = a + 1; b < num_entities_; ++b) sum += pair_volume(view, a, b);
+  }
+  return sum;
+}
+
+bool CollisionTerm::reads(NodeId node) const {
+  return node == kLayoutNode || entity_of(node) >= 0;
+}
+
+double CollisionTerm::local(const StateView& view, NodeId node) const {
+  if (node == kLayoutNode) {
+    double sum = 0.0;
+    for (int e = 0; e < num_entities_; ++e) sum += outside_volume(view, e);
+    return sum;
+  }
+  const int e = entity_of(node);
+  if (e < 0) return 0.0;
+  double sum = outside_volume(view, e);
+  if (++query_ == 0) {  // wrapped: reset the stamps so none matches by accident
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    query_ = 1;
+  }
+  stamp_[e] = query_;
+  int i0, j0, i1, j1;
+  cell_range(entity_bounds(view, e), &i0, &j0, &i1, &j1);
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      for (int other : cells_[static_cast<size_t>(j) * nx_ + i]) {
+        if (stamp_[other] == query_) continue;
+        stamp_[other] = query_;
+        sum += pair_volume(view, e, other);
+      }
+    }
+  }
+  return sum;
+}
+
+void CollisionTerm::commit(const SceneState& state, NodeId node) {
+  const int e = entity_of(node);
+  if (e < 0) return;
+  remove(e);
+  insert(e, entity_bounds(StateView(state), e));
+}
+
+}  // namespace holistic

@@ -1,0 +1,53 @@
+// Collision energy (paper eq. 3), in m^3:
+//   sum over objects and humans of their volume outside the room
+// + sum over object-human pairs not linked by an interaction of their overlap volume
+// + sum over object pairs where neither can be a container of their overlap volume.
+// A human's volume is its five body boxes (human_volume.h).
+//
+// local() finds the overlapping neighbours of the moved node through a uniform grid on
+// the floor plane, so its cost depends on the crowd around the node, not on the number
+// of objects in the room.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "energy/term.h"
+
+namespace holistic {
+
+class CollisionTerm final : public EnergyTerm {
+ public:
+  std::string_view name() const override { return "collision"; }
+  void bind(const Problem& problem, const SceneState& state) override;
+  double value(const StateView& view) const override;
+  double local(const StateView& view, NodeId node) const override;
+  bool reads(NodeId node) const override;
+  void commit(const SceneState& state, NodeId node) override;
+
+  // Overlap volume between entity a and entity b (entities: objects 0..n-1, then
+  // humans), 0 when the pair is exempt (containers, interacting pairs, two humans).
+  double pair_volume(const StateView& view, int a, int b) const;
+  double outside_volume(const StateView& view, int entity) const;
+
+ private:
+  struct Bounds { double x0, y0, x1, y1; };
+  Bounds entity_bounds(const StateView& view, int entity) const;
+  void cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* j1) const;
+  void insert(int entity, const Bounds& b);
+  void remove(int entity);
+  int entity_of(NodeId node) const;
+
+  const Problem* problem_ = nullptr;
+  int num_entities_ = 0;
+  std::vector<std::uint8_t> exempt_;  // num_entities^2: 1 when the pair is not penalised
+  // Grid over the floor plane.
+  double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;      // entity ids per cell, capacity reserved
+  std::vector<Bounds> stored_bounds_;        // bounds each entity was inserted with
+  mutable std::vector<std::uint32_t> stamp_; // de-duplicates neighbours across cells
+  mutable std::uint32_t query_ = 0;
+};
+
+}  // namespace holistic

@@ -1,0 +1,133 @@
+#include "energy/hoi_prior.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+namespace holistic {
+namespace embedded {
+extern const char* const hoi_priors_json;
+}
+
+namespace {
+
+Vec3 to_person(const Vec3& d_world, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return Vec3(c * d_world.x() + s * d_world.y(), -s * d_world.x() + c * d_world.y(), d_world.z());
+}
+Vec3 to_world(const Vec3& d_person, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return Vec3(c * d_person.x() - s * d_person.y(), s * d_person.x() + c * d_person.y(), d_person.z());
+}
+
+Vec3 mean_key(const HoiPrior& p, const Joints3& joints) {
+  Vec3 k = Vec3::Zero();
+  for (int j : p.key_joints) k += joints[j];
+  return k / static_cast<double>(p.key_joints.size());
+}
+
+}  // namespace
+
+void HoiPrior::finalize() {
+  information = cov_m2.inverse();
+  log_normalizer = 0.5 * (3.0 * std::log(2.0 * std::numbers::pi) + std::log(cov_m2.determinant()));
+}
+
+double HoiPrior::energy(const Vec3& offset) const {
+  const Vec3 d = offset - mean_m;
+  return 0.5 * d.dot(information * d) + log_normalizer;
+}
+
+double HoiPrior::energy(const Joints3& joints, double yaw, const Vec3& center) const {
+  if (!nearest) return energy(to_person(center - mean_key(*this, joints), yaw));
+  double best = INFINITY;
+  for (int j : key_joints) best = std::min(best, energy(to_person(center - joints[j], yaw)));
+  return best;
+}
+
+Vec3 HoiPrior::best_center(const Joints3& joints, double yaw) const {
+  // With several nearest-joint candidates any of them is a minimiser; take the first.
+  const Vec3 key = nearest ? joints[key_joints.front()] : mean_key(*this, joints);
+  return key + to_world(mean_m, yaw);
+}
+
+HoiPriors HoiPriors::from_json_text(std::string_view text) {
+  HoiPriors out;
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(std::string("hoi priors: not JSON: ") + e.what());
+  }
+  auto fail = [](const std::string& path, const std::string& why) {
+    throw std::runtime_error("hoi priors: " + path + ": " + why);
+  };
+  if (doc.contains("provenance") && doc["provenance"].is_string())
+    out.provenance = doc["provenance"].get<std::string>();
+  if (!doc.contains("actions") || !doc["actions"].is_object()) fail("/actions", "missing object");
+  for (auto& [name, entry] : doc["actions"].items()) {
+    const std::string path = "/actions/" + name;
+    const auto action = parse_action(name);
+    if (!action || !is_interaction(*action)) fail(path, "not an interaction label");
+    HoiPrior& p = out.mutable_prior(*action);
+    p.action = *action;
+    try {
+      for (const auto& j : entry.at("key_joints")) {
+        const int idx = j.get<int>();
+        if (idx < 0 || idx >= kNumJoints) fail(path + "/key_joints", "joint index out of range");
+        p.key_joints.push_back(idx);
+      }
+      if (p.key_joints.empty()) fail(path + "/key_joints", "empty");
+      p.nearest = entry.value("combine", std::string("mean")) == "nearest";
+      const auto mean = entry.at("mean_m").get<std::vector<double>>();
+      const auto cov = entry.at("cov_m2").get<std::vector<std::vector<double>>>();
+      if (mean.size() != 3) fail(path + "/mean_m", "needs 3 numbers");
+      if (cov.size() != 3) fail(path + "/cov_m2", "needs 3x3 numbers");
+      p.mean_m = Vec3(mean[0], mean[1], mean[2]);
+      for (int r = 0; r < 3; ++r) {
+        if (cov[r].size() != 3) fail(path + "/cov_m2", "needs 3x3 numbers");
+        for (int c = 0; c < 3; ++c) p.cov_m2(r, c) = cov[r][c];
+      }
+      Eigen::SelfAdjointEigenSolver<Mat3> eig(p.cov_m2);
+      if ((p.cov_m2 - p.cov_m2.transpose()).cwiseAbs().maxCoeff() > 1e-9 ||
+          eig.eigenvalues().minCoeff() <= 0)
+        fail(path + "/cov_m2", "must be symmetric positive definite");
+      p.categories = entry.value("categories", std::vector<std::string>{});
+    } catch (const nlohmann::json::exception& e) {
+      fail(path, e.what());
+    }
+    p.finalize();
+  }
+  return out;
+}
+
+std::string HoiPriors::to_json_text() const {
+  nlohmann::json doc;
+  doc["provenance"] = provenance;
+  nlohmann::json actions = nlohmann::json::object();
+  for (int a = 0; a < kNumInteractions; ++a) {
+    if (!present_[a]) continue;
+    const HoiPrior& p = priors_[a];
+    nlohmann::json e;
+    e["key_joints"] = p.key_joints;
+    e["combine"] = p.nearest ? "nearest" : "mean";
+    e["mean_m"] = {p.mean_m.x(), p.mean_m.y(), p.mean_m.z()};
+    nlohmann::json cov = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) cov.push_back({p.cov_m2(r, 0), p.cov_m2(r, 1), p.cov_m2(r, 2)});
+    e["cov_m2"] = cov;
+    e["categories"] = p.categories;
+    actions[std::string(action_name(a))] = e;
+  }
+  doc["actions"] = actions;
+  return doc.dump(2) + "\n";
+}
+
+const HoiPriors& HoiPriors::builtin() {
+  static const HoiPriors priors = from_json_text(embedded::hoi_priors_json);
+  return priors;
+}
+
+}  // namespace holistic

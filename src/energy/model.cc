@@ -1,0 +1,91 @@
+#include "energy/model.h"
+
+#include <cmath>
+
+#include "energy/collision.h"
+#include "energy/hoi.h"
+#include "energy/human_2d.h"
+#include "energy/object_2d.h"
+#include "energy/prior.h"
+#include "energy/support.h"
+
+namespace holistic {
+
+std::string_view term_name(int t) {
+  static constexpr std::array<std::string_view, kNumTerms> names = {
+      "support", "collision", "hoi", "objects_2d", "humans_2d", "prior"};
+  return names[t];
+}
+
+double EnergyWeights::operator[](int t) const {
+  switch (t) {
+    case kSupport: return support;
+    case kCollision: return collision;
+    case kHoi: return hoi;
+    case kObjects2d: return objects_2d;
+    case kHumans2d: return humans_2d;
+    case kPrior: return prior;
+  }
+  return 0.0;
+}
+
+bool EnergyWeights::validate(std::string* error) const {
+  for (int t = 0; t < kNumTerms; ++t) {
+    const double w = (*this)[t];
+    if (!std::isfinite(w) || w < 0) {
+      if (error) *error = "weight of term '" + std::string(term_name(t)) + "' must be finite and >= 0";
+      return false;
+    }
+  }
+  return true;
+}
+
+EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors) : weights_(weights) {
+  terms_[kSupport] = std::make_unique<SupportTerm>();
+  terms_[kCollision] = std::make_unique<CollisionTerm>();
+  terms_[kHoi] = std::make_unique<HoiTerm>(priors);
+  terms_[kObjects2d] = std::make_unique<Object2dTerm>();
+  terms_[kHumans2d] = std::make_unique<Human2dTerm>();
+  terms_[kPrior] = std::make_unique<PriorTerm>();
+  enabled_.fill(true);
+}
+
+void EnergyModel::bind(const Problem& problem, const SceneState& state) {
+  for (auto& t : terms_) t->bind(problem, state);
+  const int n = problem.num_nodes();
+  node_terms_.assign(n, {});
+  node_term_count_.assign(n, 0);
+  for (NodeId node = 0; node < n; ++node)
+    for (int t = 0; t < kNumTerms; ++t)
+      if (enabled_[t] && weights_[t] != 0.0 && terms_[t]->reads(node))
+        node_terms_[node][node_term_count_[node]++] = static_cast<std::int8_t>(t);
+}
+
+TermValues EnergyModel::terms(const StateView& view) const {
+  TermValues v{};
+  for (int t = 0; t < kNumTerms; ++t) v[t] = terms_[t]->value(view);
+  return v;
+}
+
+double EnergyModel::total(const StateView& view) const {
+  double sum = 0.0;
+  for (int t = 0; t < kNumTerms; ++t)
+    if (enabled_[t] && weights_[t] != 0.0) sum += weights_[t] * terms_[t]->value(view);
+  return sum;
+}
+
+double EnergyModel::local(const StateView& view, NodeId node) const {
+  double sum = 0.0;
+  const int count = node_term_count_[node];
+  for (int k = 0; k < count; ++k) {
+    const int t = node_terms_[node][k];
+    sum += weights_[t] * terms_[t]->local(view, node);
+  }
+  return sum;
+}
+
+void EnergyModel::commit(const SceneState& state, NodeId node) {
+  for (auto& t : terms_) t->commit(state, node);
+}
+
+}  // namespace holistic

@@ -1,0 +1,69 @@
+// The total energy: a weighted sum of the terms (the paper's eq. 1 with its balancing
+// factors), and the node -> term index that lets a proposal re-score only the terms
+// that read the moved node.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "energy/hoi_prior.h"
+#include "energy/term.h"
+
+namespace holistic {
+
+enum TermId : int { kSupport = 0, kCollision, kHoi, kObjects2d, kHumans2d, kPrior, kNumTerms };
+std::string_view term_name(int term);
+
+// Balancing factors. Units: support per (1 + metre), collision per m^3, hoi per nat,
+// objects_2d per (1 - IoU), humans_2d per pixel, prior per nat.
+struct EnergyWeights {
+  double support = 2.0;
+  double collision = 20.0;
+  double hoi = 1.0;
+  double objects_2d = 4.0;
+  double humans_2d = 0.05;
+  double prior = 0.5;
+  // Each finite and >= 0; on failure returns false and says why.
+  bool validate(std::string* error) const;
+  double operator[](int term) const;
+};
+
+using TermValues = std::array<double, kNumTerms>;
+
+class EnergyModel {
+ public:
+  explicit EnergyModel(const EnergyWeights& weights = {},
+                       const HoiPriors& priors = HoiPriors::builtin());
+  // Switches a term off (weight 0 and not read), for the ablations.
+  void set_enabled(int term, bool enabled) { enabled_[term] = enabled; }
+  bool enabled(int term) const { return enabled_[term]; }
+  const EnergyWeights& weights() const { return weights_; }
+
+  // Binds every term to the problem and builds the node index. Call again whenever the
+  // problem's relations change. Allocates.
+  void bind(const Problem& problem, const SceneState& state);
+
+  // Unweighted value of each term.
+  TermValues terms(const StateView& view) const;
+  // Weighted total over the enabled terms.
+  double total(const StateView& view) const;
+  // Weighted sum over enabled terms of the parts that read `node`; the total changes by
+  // local(after) - local(before) when only `node` moves.
+  double local(const StateView& view, NodeId node) const;
+  void commit(const SceneState& state, NodeId node);
+
+  const EnergyTerm& term(int t) const { return *terms_[t]; }
+
+ private:
+  EnergyWeights weights_;
+  std::array<std::unique_ptr<EnergyTerm>, kNumTerms> terms_;
+  std::array<bool, kNumTerms> enabled_{};
+  // node -> enabled terms reading it, as a fixed array per node.
+  std::vector<std::array<std::int8_t, kNumTerms>> node_terms_;
+  std::vector<std::int8_t> node_term_count_;
+};
+
+}  // namespace holistic

@@ -1,0 +1,57 @@
+#include "energy/term.h"
+
+#include <algorithm>
+
+namespace holistic {
+
+double FactorTerm::value(const StateView& view) const {
+  double sum = 0.0;
+  for (int f = 0; f < num_factors(); ++f) sum += factor_value(f, view);
+  return sum;
+}
+
+double FactorTerm::local(const StateView& view, NodeId node) const {
+  if (node < 0 || node >= num_nodes_) return 0.0;
+  double sum = 0.0;
+  for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k)
+    sum += factor_value(adjacency_[k], view);
+  return sum;
+}
+
+bool FactorTerm::reads(NodeId node) const {
+  return node >= 0 && node < num_nodes_ && adjacency_start_[node + 1] > adjacency_start_[node];
+}
+
+void FactorTerm::clear_factors(int num_nodes) {
+  factor_nodes_.clear();
+  num_nodes_ = num_nodes;
+  adjacency_start_.assign(num_nodes + 1, 0);
+  adjacency_.clear();
+}
+
+int FactorTerm::add_factor(NodeId a, NodeId b, NodeId c) {
+  factor_nodes_.push_back({{a, b, c}});
+  return num_factors() - 1;
+}
+
+void FactorTerm::finish_factors() {
+  // A factor listing the same node twice is indexed once, so local() counts it once.
+  std::vector<int> count(num_nodes_, 0);
+  auto for_each_node = [&](const Nodes& nodes, auto&& fn) {
+    for (int i = 0; i < 3; ++i) {
+      const NodeId n = nodes.n[i];
+      if (n < 0 || n >= num_nodes_) continue;
+      if (std::find(nodes.n, nodes.n + i, n) != nodes.n + i) continue;
+      fn(n);
+    }
+  };
+  for (const Nodes& nodes : factor_nodes_) for_each_node(nodes, [&](NodeId n) { ++count[n]; });
+  adjacency_start_.assign(num_nodes_ + 1, 0);
+  for (int k = 0; k < num_nodes_; ++k) adjacency_start_[k + 1] = adjacency_start_[k] + count[k];
+  adjacency_.assign(adjacency_start_[num_nodes_], 0);
+  std::vector<int> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+  for (int f = 0; f < num_factors(); ++f)
+    for_each_node(factor_nodes_[f], [&](NodeId n) { adjacency_[fill[n]++] = f; });
+}
+
+}  // namespace holistic

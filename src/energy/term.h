@@ -1,0 +1,68 @@
+// The common interface of every energy term (the paper's section 3, one term per file).
+//
+// A term is a sum of parts, each reading a few nodes (see state.h for node numbering).
+// value() is the full sum; local() the sum of only the parts that read one node, so the
+// change of the term when that node alone moves is local(after) - local(before). Terms
+// return unweighted values; EnergyModel applies the weights. A term never throws and
+// never allocates in value()/local(); an infeasible state scores +infinity.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "energy/state.h"
+
+namespace holistic {
+
+class EnergyTerm {
+ public:
+  virtual ~EnergyTerm() = default;
+  virtual std::string_view name() const = 0;
+
+  // Builds the term's parts and indices for this problem and state. Called before
+  // sampling and whenever the relations change (support re-chosen, HOI matched). May
+  // allocate.
+  virtual void bind(const Problem& problem, const SceneState& state) = 0;
+  // Full (unweighted) value.
+  virtual double value(const StateView& view) const = 0;
+  // Sum of the parts that read `node`.
+  virtual double local(const StateView& view, NodeId node) const = 0;
+  // Whether any part reads `node`.
+  virtual bool reads(NodeId node) const = 0;
+  // Change of value() when `after` (which differs from `before` in node `node` only)
+  // replaces `before`.
+  double change(const StateView& before, const StateView& after, NodeId node) const {
+    return local(after, node) - local(before, node);
+  }
+  // Told after a move of `node` was accepted into `state` (terms with spatial indices
+  // update them here). Must not allocate.
+  virtual void commit(const SceneState& state, NodeId node) {}
+};
+
+// A term made of small factors, each reading at most three nodes (the GTSAM pattern):
+// subclasses add factors in bind() and score one factor in factor_value().
+class FactorTerm : public EnergyTerm {
+ public:
+  double value(const StateView& view) const override;
+  double local(const StateView& view, NodeId node) const override;
+  bool reads(NodeId node) const override;
+  int num_factors() const { return static_cast<int>(factor_nodes_.size()); }
+
+ protected:
+  // Score of factor f (its index in the order of add_factor calls).
+  virtual double factor_value(int f, const StateView& view) const = 0;
+  void clear_factors(int num_nodes);
+  // Adds a factor reading the given nodes (-1 entries ignored); returns its index.
+  int add_factor(NodeId a, NodeId b = -1, NodeId c = -1);
+  // Builds the node -> factor index; call at the end of bind().
+  void finish_factors();
+
+ private:
+  struct Nodes { NodeId n[3]; };
+  std::vector<Nodes> factor_nodes_;
+  int num_nodes_ = 0;
+  std::vector<int> adjacency_start_;  // CSR: factors of node k are
+  std::vector<int> adjacency_;        //   adjacency_[start[k] .. start[k+1])
+};
+
+}  // namespace holistic

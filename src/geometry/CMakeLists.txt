@@ -1,0 +1,3 @@
+add_library(holistic_geometry types.cc polygon.cc box.cc camera.cc)
+target_include_directories(holistic_geometry PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(holistic_geometry PUBLIC Eigen3::Eigen)

@@ -1,0 +1,48 @@
+// Gravity-aligned boxes that may turn about the world z axis (yaw), in the world frame
+// (metres; z up). Used for objects, the room layout and the volumes of people.
+#pragma once
+
+#include <array>
+
+#include "geometry/polygon.h"
+#include "geometry/types.h"
+
+namespace holistic {
+
+struct YawBox {
+  Vec3 center = Vec3::Zero();  // world frame, metres
+  Vec3 size = Vec3::Ones();    // full extents along the box's own x, y, z, metres
+  double yaw = 0.0;            // rotation about world +z from world +x to the box's +x, rad
+
+  double volume() const { return size.x() * size.y() * size.z(); }
+  double bottom_z() const { return center.z() - 0.5 * size.z(); }
+  double top_z() const { return center.z() + 0.5 * size.z(); }
+  // Radius of the smallest vertical cylinder about the centre containing the box.
+  double footprint_radius() const;
+
+  // The 8 corners in the scene format's order: bottom face first (0..3 counter-clockwise
+  // seen from above, starting at local (-sx/2, -sy/2)), then the top face 4..7.
+  std::array<Vec3, 8> corners() const;
+  // The bottom face projected on the xy-plane, counter-clockwise (same order as 0..3).
+  ConvexPolygon footprint() const;
+  // True when the world point lies inside or on the box.
+  bool contains(const Vec3& point_in_world) const;
+};
+
+// Area (m^2) of the intersection of the two footprints in the xy-plane.
+double footprint_intersection_area(const YawBox& a, const YawBox& b);
+
+// Volume (m^3) of the intersection of two yaw boxes: footprint overlap times z overlap
+// (exact, since both are prisms along z).
+double intersection_volume(const YawBox& a, const YawBox& b);
+
+// Volume (m^3) of `box` lying outside `container` (e.g. an object outside the room).
+double volume_outside(const YawBox& box, const YawBox& container);
+
+// area(child ∩ parent) / area(child) in the xy-plane, in [0, 1]; 0 for a flat child.
+double xy_overlap_ratio(const YawBox& child, const YawBox& parent);
+
+// 3D IoU in [0, 1].
+double iou3d(const YawBox& a, const YawBox& b);
+
+}  // namespace holistic

@@ -1,0 +1,152 @@
+#include "inference/convert.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "energy/prior.h"
+
+namespace holistic {
+namespace {
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+YawBox room_around(const SceneState& s) {
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const YawBox& b : s.objects)
+    for (const Vec3& c : b.corners()) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  for (const HumanGeometry& h : s.humans)
+    for (const YawBox& b : h.parts)
+      for (const Vec3& c : b.corners()) {
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
+      }
+  // The camera is inside the room too.
+  lo = lo.cwiseMin(Vec3::Zero());
+  hi = hi.cwiseMax(Vec3::Zero());
+  if (s.objects.empty() && s.humans.empty()) lo.z() = -kCameraHeightMeanM;
+  const double margin = 0.5;
+  YawBox room;
+  const double floor = lo.z();
+  const double ceiling = std::max(hi.z() + margin, floor + 2.4);
+  room.center = Vec3(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.5 * (floor + ceiling));
+  room.size = Vec3(hi.x() - lo.x() + 2 * margin, hi.y() - lo.y() + 2 * margin, ceiling - floor);
+  return room;
+}
+
+}  // namespace
+
+ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
+  ConvertedScene out;
+  Problem& P = out.problem;
+  SceneState& S = out.state;
+  P.K = scene.camera.K;
+  if (scene.image) {
+    P.image_width = scene.image->width;
+    P.image_height = scene.image->height;
+  }
+  double pitch = 0, roll = 0;
+  pitch_roll_from_cam_from_world(scene.camera.cam_from_world, &pitch, &roll);
+  S.camera.set(scene.camera.K, pitch, roll);
+
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    if (!o.box3d)
+      throw SceneNotReady("/objects/" + std::to_string(i) + "/box3d: missing; `holistic infer` " +
+                          "needs a 3D state (run `holistic init` first, or `holistic run`)");
+    ObjectObservation obs;
+    obs.bbox2d = o.bbox2d;
+    obs.score = o.score;
+    obs.category = o.category >= 0 ? o.category : categories.find(o.label);
+    const Category& c = categories[obs.category];
+    obs.container = c.container;
+    obs.size_mean_m = c.size_mean_m;
+    obs.size_std_m = c.size_std_m;
+    P.objects.push_back(obs);
+    S.objects.push_back(*o.box3d);
+  }
+  for (size_t j = 0; j < scene.humans.size(); ++j) {
+    const SceneHuman& h = scene.humans[j];
+    if (!h.pose)
+      throw SceneNotReady("/humans/" + std::to_string(j) + "/joints3d: missing; `holistic infer` " +
+                          "needs a 3D pose (run `holistic init` first, or `holistic run`)");
+    HumanObservation obs;
+    obs.has_keypoints = h.keypoint_layout.has_value();
+    obs.keypoints = h.keypoints;
+    for (const auto& [label, p] : h.actions)
+      if (auto a = parse_action(label)) obs.actions[*a] = p;
+    P.humans.push_back(obs);
+    S.humans.push_back(HumanGeometry::from_pose(*h.pose));
+  }
+  S.layout = scene.layout ? *scene.layout : room_around(S);
+
+  // Relations given in the input.
+  auto node_of = [&](const std::string& id) -> NodeId {
+    const int o = scene.find_object(id);
+    if (o >= 0) return P.object_node(o);
+    const int h = scene.find_human(id);
+    return h >= 0 ? P.human_node(h) : -1;
+  };
+  std::vector<bool> has_parent(P.num_nodes(), false);
+  for (const SupportRelation& r : scene.support) {
+    SupportEdge e;
+    e.child = node_of(r.child);
+    if (e.child < 0) continue;
+    if (r.parent == "floor") e.parent = ParentKind::kFloor;
+    else if (r.parent == "wall") e.parent = ParentKind::kWall;
+    else {
+      e.parent = ParentKind::kObject;
+      e.parent_object = scene.find_object(r.parent);
+      if (e.parent_object < 0) continue;
+    }
+    has_parent[e.child] = true;
+    P.support.push_back(e);
+  }
+  out.support_given = !P.support.empty() &&
+                      std::all_of(has_parent.begin() + kFirstObjectNode, has_parent.end(),
+                                  [](bool b) { return b; });
+  for (const HoiRelation& r : scene.hoi) {
+    const int h = scene.find_human(r.human), o = scene.find_object(r.object);
+    const auto a = parse_action(r.action);
+    if (h < 0 || o < 0 || !a || !is_interaction(*a)) continue;
+    P.hoi.push_back({h, *a, o});
+  }
+  out.fixed_hoi_edges = static_cast<int>(P.hoi.size());
+  return out;
+}
+
+void from_state(const SceneState& S, const Problem& P, Scene* scene) {
+  scene->camera.K = S.camera.camera.K;
+  scene->camera.cam_from_world = S.camera.camera.cam_from_world;
+  scene->has_rotation = true;
+  scene->layout = S.layout;
+  for (int i = 0; i < P.num_objects(); ++i) {
+    YawBox b = S.objects[i];
+    b.yaw = wrap_angle(b.yaw);
+    scene->objects[i].box3d = b;
+  }
+  for (int j = 0; j < P.num_humans(); ++j) {
+    HumanPose pose = S.humans[j].pose;
+    pose.yaw = wrap_angle(pose.yaw);
+    scene->humans[j].pose = pose;
+  }
+  auto id_of = [&](NodeId n) {
+    return P.is_object_node(n) ? scene->objects[P.object_index(n)].id
+                               : scene->humans[P.human_index(n)].id;
+  };
+  scene->support.clear();
+  for (const SupportEdge& e : P.support) {
+    std::string parent = e.parent == ParentKind::kFloor  ? "floor"
+                         : e.parent == ParentKind::kWall ? "wall"
+                                                         : scene->objects[e.parent_object].id;
+    scene->support.push_back({id_of(e.child), parent});
+  }
+  scene->hoi.clear();
+  for (const HoiEdge& e : P.hoi)
+    scene->hoi.push_back({scene->humans[e.human].id, std::string(action_name(e.action)),
+                          scene->objects[e.object].id});
+}
+
+}  // namespace holistic

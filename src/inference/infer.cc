@@ -1,0 +1,162 @@
+#include "inference/infer.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "energy/hoi_prior.h"
+#include "inference/convert.h"
+#include "inference/relations.h"
+#include "inference/rng.h"
+
+namespace holistic {
+namespace {
+
+class Pipeline {
+ public:
+  Pipeline(const Scene& scene, const InferOptions& options)
+      : options_(options), categories_(CategoryTable::builtin()), priors_(HoiPriors::builtin()),
+        converted_(to_problem(scene, categories_)), model_(options.weights, priors_),
+        rng_(options.seed) {
+    if (!options.use_physics) {
+      model_.set_enabled(kSupport, false);
+      model_.set_enabled(kCollision, false);
+    }
+    if (!options.use_hoi) converted_.problem.hoi.clear();
+  }
+
+  InferReport run() {
+    Problem& P = converted_.problem;
+    SceneState& S = converted_.state;
+    if (!converted_.support_given) choose_support(S, options_, categories_, &P);
+    model_.bind(P, S);
+    Sampler sampler(P, model_, &S, options_, &rng_);
+    if (options_.record_trace) sampler.set_trace(&report_.trace);
+    report_.terms_before = model_.terms(StateView(S));
+    report_.total_before = sampler.energy();
+
+    // Phase 1: interactions play no part yet (input-given edges only hold relations).
+    model_.set_enabled(kHoi, false);
+    rebind(sampler);
+    anneal(sampler, options_.phase1, 1, "physics_and_likelihood");
+
+    if (options_.use_hoi) {
+      PhaseReport p2{"match_interactions"};
+      p2.energy_before = sampler.energy();
+      p2.matched = match_interactions(S, options_, priors_, categories_, converted_.fixed_hoi_edges, &P);
+      choose_support(S, options_, categories_, &P);
+      model_.set_enabled(kHoi, true);
+      rebind(sampler);
+      p2.energy_after = sampler.energy();
+      report_.phases.push_back(p2);
+    }
+    anneal(sampler, options_.phase3, 3, "full_energy");
+
+    if (options_.use_hoi) {
+      const int before = P.num_objects();
+      created_ = sample_top_down(options_, priors_, categories_, &S, &P);
+      if (!created_.empty()) {
+        choose_support(S, options_, categories_, &P);
+        rebind(sampler);
+        anneal(sampler, options_.phase4, 4, "top_down_refine");
+        report_.phases.back().matched = P.num_objects() - before;
+      }
+    }
+    report_.terms_after = model_.terms(StateView(S));
+    report_.total_after = model_.total(StateView(S));
+    report_.proposals = sampler.stats().proposals;
+    return report_;
+  }
+
+  const ConvertedScene& converted() const { return converted_; }
+  const std::vector<TopDownObject>& created() const { return created_; }
+
+ private:
+  void rebind(Sampler& sampler) {
+    model_.bind(converted_.problem, converted_.state);
+    sampler.resync();
+  }
+
+  void anneal(Sampler& sampler, const PhaseSchedule& schedule, int phase_id, const char* name) {
+    PhaseReport rep{name};
+    rep.energy_before = sampler.energy();
+    const SamplerStats start = sampler.stats();
+    const int chunk = options_.support_reselect_every > 0 ? options_.support_reselect_every
+                                                          : std::max(schedule.iterations, 1);
+    for (int begin = 0; begin < schedule.iterations; begin += chunk) {
+      const int end = std::min(schedule.iterations, begin + chunk);
+      sampler.run(schedule, begin, end, phase_id);
+      if (options_.support_reselect_every > 0 && end < schedule.iterations &&
+          choose_support(converted_.state, options_, categories_, &converted_.problem))
+        rebind(sampler);
+    }
+    sampler.resync();  // drop accumulated rounding
+    rep.energy_after = sampler.energy();
+    rep.proposals = sampler.stats().proposals - start.proposals;
+    rep.accepted = sampler.stats().accepted - start.accepted;
+    report_.phases.push_back(rep);
+  }
+
+  const InferOptions& options_;
+  const CategoryTable& categories_;
+  const HoiPriors& priors_;
+  ConvertedScene converted_;
+  EnergyModel model_;
+  Rng rng_;
+  InferReport report_;
+  std::vector<TopDownObject> created_;
+};
+
+}  // namespace
+
+InferResult infer(const Scene& scene, const InferOptions& options) {
+  std::string why;
+  if (!options.validate(&why)) throw std::invalid_argument(why);
+  Pipeline pipeline(scene, options);
+  InferResult result;
+  result.report = pipeline.run();
+  result.scene = scene;
+  const Problem& P = pipeline.converted().problem;
+  const CategoryTable& categories = CategoryTable::builtin();
+  int next_id = 1;
+  for (const TopDownObject& t : pipeline.created()) {
+    SceneObject o;
+    do {
+      o.id = "td" + std::to_string(next_id++);
+    } while (result.scene.find_object(o.id) >= 0 || result.scene.find_human(o.id) >= 0);
+    o.category = P.objects[t.object_index].category;
+    o.label = categories[o.category].name;
+    o.score = P.objects[t.object_index].score;
+    o.source = "top_down";
+    result.scene.objects.push_back(o);
+  }
+  from_state(pipeline.converted().state, P, &result.scene);
+  const InferReport& r = result.report;
+  result.scene.energy_terms.clear();
+  for (int t = 0; t < kNumTerms; ++t) result.scene.energy_terms[std::string(term_name(t))] = r.terms_after[t];
+  result.scene.energy_total = r.total_after;
+  nlohmann::json phases = nlohmann::json::array();
+  for (const PhaseReport& p : r.phases)
+    phases.push_back({{"name", p.name}, {"proposals", p.proposals}, {"accepted", p.accepted},
+                      {"energy_before", p.energy_before}, {"energy_after", p.energy_after},
+                      {"matched", p.matched}});
+  result.scene.meta["seed"] = options.seed;
+  result.scene.meta["phases"] = phases;
+  result.scene.meta["ablation"] = {{"use_hoi", options.use_hoi}, {"use_physics", options.use_physics}};
+  return result;
+}
+
+std::string trace_csv(const std::vector<TraceRow>& trace) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "phase,iteration,temperature,total";
+  for (int t = 0; t < kNumTerms; ++t) out << ',' << term_name(t);
+  out << '\n';
+  for (const TraceRow& r : trace) {
+    out << r.phase << ',' << r.iteration << ',' << r.temperature << ',' << r.total;
+    for (double v : r.terms) out << ',' << v;
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace holistic

@@ -1,0 +1,43 @@
+// The Markov chain dynamics of the paper (section 5): each proposes a new value for one
+// node, x (+) k*step in a parametrisation where moves add up, so applying the move with
+// -step undoes it exactly (the reverse move MH needs).
+//   objects: q1 translate along world x, y, z or the camera ray through the centre;
+//            q2 rotate (yaw); q3 scale about the centre (all axes, or one).
+//   humans:  q1 translate along x, y, z or the ray through the pelvis; q2 rotate about
+//            the pelvis; q3 scale about the pelvis.
+//   layout:  q1 move one wall toward or away from the room centre; q2 move the floor
+//            (the camera height).
+//   camera:  pitch or roll (the camera stays at the origin).
+#pragma once
+
+#include "energy/state.h"
+#include "inference/options.h"
+#include "inference/rng.h"
+
+namespace holistic {
+
+enum class Dynamic : int {
+  kTranslateX, kTranslateY, kTranslateZ, kTranslateDepth, kRotate, kScale, kScaleAxis,
+  kWall, kFloor, kPitch, kRoll
+};
+
+struct Move {
+  NodeId node = -1;
+  Dynamic dynamic = Dynamic::kTranslateX;
+  int axis = 0;       // kScaleAxis: box axis 0..2; kWall: 0 +x, 1 -x, 2 +y, 3 -y (room frame)
+  double step = 0.0;  // metres, radians or log-scale
+};
+
+// Draws a node and a dynamic for it, with a step scaled by `step_scale` in (0, 1].
+Move draw_move(const Problem& problem, const InferOptions& options, double step_scale, Rng& rng);
+
+// Writes into *out the value of move.node after applying the move `multiple` times
+// (multiple = +1, -1 or +2). `out` must hold the node's current value on entry.
+void apply_move(const Problem& problem, const Move& move, double multiple, NodeValue* out);
+
+// Loads the current value of `node` from the state into *out.
+void load_node(const SceneState& state, const Problem& problem, NodeId node, NodeValue* out);
+// Stores *value as the new value of `node`.
+void store_node(const NodeValue& value, const Problem& problem, NodeId node, SceneState* state);
+
+}  // namespace holistic

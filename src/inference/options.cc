@@ -1,0 +1,137 @@
+#include "inference/options.h"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+namespace holistic {
+namespace {
+
+// Visits every numeric option with its JSON name, so validation, reading and writing
+// share one list.
+template <typename Options, typename Fn>
+void visit_numbers(Options& o, Fn&& fn) {
+  fn("weights.support", o.weights.support);
+  fn("weights.collision", o.weights.collision);
+  fn("weights.hoi", o.weights.hoi);
+  fn("weights.objects_2d", o.weights.objects_2d);
+  fn("weights.humans_2d", o.weights.humans_2d);
+  fn("weights.prior", o.weights.prior);
+  for (auto [name, p] : {std::pair{"phase1", &o.phase1}, std::pair{"phase3", &o.phase3},
+                         std::pair{"phase4", &o.phase4}}) {
+    fn(std::string(name) + ".t_start", p->t_start);
+    fn(std::string(name) + ".t_end", p->t_end);
+  }
+  fn("steps.object_translate_m", o.steps.object_translate_m);
+  fn("steps.object_rotate_rad", o.steps.object_rotate_rad);
+  fn("steps.object_scale_log", o.steps.object_scale_log);
+  fn("steps.human_translate_m", o.steps.human_translate_m);
+  fn("steps.human_rotate_rad", o.steps.human_rotate_rad);
+  fn("steps.human_scale_log", o.steps.human_scale_log);
+  fn("steps.wall_m", o.steps.wall_m);
+  fn("steps.floor_m", o.steps.floor_m);
+  fn("steps.camera_rad", o.steps.camera_rad);
+  fn("steps.min_step_fraction", o.steps.min_step_fraction);
+  fn("downhill_probability", o.downhill_probability);
+  fn("layout_move_probability", o.layout_move_probability);
+  fn("camera_move_probability", o.camera_move_probability);
+  fn("support_lambda", o.support_lambda);
+  fn("hoi_action_threshold", o.hoi_action_threshold);
+  fn("hoi_gate_nats", o.hoi_gate_nats);
+  fn("top_down_threshold", o.top_down_threshold);
+}
+
+template <typename Options, typename Fn>
+void visit_ints(Options& o, Fn&& fn) {
+  fn("phase1.iterations", o.phase1.iterations);
+  fn("phase3.iterations", o.phase3.iterations);
+  fn("phase4.iterations", o.phase4.iterations);
+  fn("support_reselect_every", o.support_reselect_every);
+}
+
+}  // namespace
+
+bool InferOptions::validate(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  bool ok = true;
+  std::string why;
+  visit_numbers(*this, [&](const std::string& name, double v) {
+    if (ok && (!std::isfinite(v) || v < 0)) {
+      ok = false;
+      why = "option " + name + " must be a finite number >= 0 (got " + std::to_string(v) + ")";
+    }
+  });
+  if (!ok) return fail(why);
+  visit_ints(*this, [&](const std::string& name, int v) {
+    if (ok && v < 0) {
+      ok = false;
+      why = "option " + name + " must be >= 0";
+    }
+  });
+  if (!ok) return fail(why);
+  for (const PhaseSchedule* p : {&phase1, &phase3, &phase4})
+    if (p->iterations > 0 && (p->t_start <= 0 || p->t_end <= 0 || p->t_end > p->t_start))
+      return fail("phase temperatures need 0 < t_end <= t_start");
+  if (downhill_probability <= 0.5 || downhill_probability >= 1)
+    return fail("downhill_probability must be in (0.5, 1)");
+  if (layout_move_probability + camera_move_probability >= 1)
+    return fail("layout_move_probability + camera_move_probability must be below 1");
+  if (hoi_action_threshold > 1 || top_down_threshold > 1)
+    return fail("action thresholds are probabilities in [0, 1]");
+  if (steps.min_step_fraction > 1) return fail("steps.min_step_fraction must be in [0, 1]");
+  return true;
+}
+
+void InferOptions::update_from_json(const nlohmann::json& config) {
+  if (!config.is_object()) throw std::runtime_error("/: the config must be a JSON object");
+  nlohmann::json flat = config.flatten();
+  auto take = [&](const std::string& name, auto& field) {
+    std::string pointer = "/" + name;
+    for (auto& ch : pointer)
+      if (ch == '.') ch = '/';
+    auto it = flat.find(pointer);
+    if (it == flat.end()) return;
+    if (!it->is_number())
+      throw std::runtime_error(pointer + ": must be a number");
+    field = it->template get<std::remove_reference_t<decltype(field)>>();
+    flat.erase(it);
+  };
+  visit_numbers(*this, take);
+  visit_ints(*this, take);
+  for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace"}) {
+    auto it = flat.find(name);
+    if (it == flat.end()) continue;
+    const std::string key = std::string(name).substr(1);
+    if (key == "seed") {
+      if (!it->is_number_unsigned()) throw std::runtime_error("/seed: must be an unsigned integer");
+      seed = it->get<std::uint64_t>();
+    } else {
+      if (!it->is_boolean()) throw std::runtime_error(std::string(name) + ": must be true or false");
+      (key == "use_hoi" ? use_hoi : key == "use_physics" ? use_physics : record_trace) = it->get<bool>();
+    }
+    flat.erase(it);
+  }
+  if (!flat.empty()) throw std::runtime_error(flat.begin().key() + ": unknown option");
+}
+
+nlohmann::json InferOptions::to_json() const {
+  nlohmann::json flat;
+  auto put = [&](const std::string& name, auto v) {
+    std::string pointer = "/" + name;
+    for (auto& ch : pointer)
+      if (ch == '.') ch = '/';
+    flat[pointer] = v;
+  };
+  visit_numbers(*this, put);
+  visit_ints(*this, put);
+  flat["/seed"] = seed;
+  flat["/use_hoi"] = use_hoi;
+  flat["/use_physics"] = use_physics;
+  flat["/record_trace"] = record_trace;
+  return flat.unflatten();
+}
+
+}  // namespace holistic

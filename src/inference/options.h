@@ -1,0 +1,67 @@
+// Options of joint inference (the paper's section 5): annealing schedule per phase, step
+// sizes of the dynamics, relation thresholds, term weights and the seed. Every field has
+// a default; validate() says what is wrong in a sentence.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "energy/model.h"
+
+namespace holistic {
+
+// Geometric cooling from t_start to t_end over `iterations` proposals.
+struct PhaseSchedule {
+  int iterations = 8000;
+  double t_start = 1.0;
+  double t_end = 0.01;
+};
+
+// Base step of each dynamic at the start of a phase; steps shrink with the temperature
+// down to `min_step_fraction` of the base.
+struct StepSizes {
+  double object_translate_m = 0.08;
+  double object_rotate_rad = 0.12;
+  double object_scale_log = 0.06;     // log of the scale factor
+  double human_translate_m = 0.08;
+  double human_rotate_rad = 0.12;
+  double human_scale_log = 0.02;
+  double wall_m = 0.15;
+  double floor_m = 0.04;
+  double camera_rad = 0.01;
+  double min_step_fraction = 0.15;
+};
+
+struct InferOptions {
+  std::uint64_t seed = 1;
+  bool use_hoi = true;      // false: the paper's "w/o HOI" ablation
+  bool use_physics = true;  // false: the paper's "w/o physics" ablation (support, collision)
+  EnergyWeights weights;
+
+  PhaseSchedule phase1{8000, 1.0, 0.01};   // physics + likelihood, no interactions
+  PhaseSchedule phase3{8000, 0.3, 0.005};  // full energy
+  PhaseSchedule phase4{2000, 0.1, 0.005};  // refinement after top-down sampling
+  StepSizes steps;
+
+  double downhill_probability = 0.95;  // of taking the lower-energy direction
+  double layout_move_probability = 0.06;
+  double camera_move_probability = 0.03;  // 0 keeps pitch and roll fixed
+
+  double support_lambda = 1.0;       // lambda_s in the support choice
+  int support_reselect_every = 2000; // proposals between support re-choices (0: never)
+  double hoi_action_threshold = 0.5; // action probability for phase 2 matching
+  double hoi_gate_nats = 12.0;       // max Mahalanobis^2/2 of a match ("or none")
+  double top_down_threshold = 0.6;   // action probability for phase 4 sampling
+
+  bool record_trace = false;
+
+  bool validate(std::string* error) const;
+  // Reads options from a JSON object (the --config file); unknown keys are errors.
+  // Throws std::runtime_error naming the key.
+  void update_from_json(const nlohmann::json& config);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace holistic

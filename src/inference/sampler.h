@@ -1,0 +1,65 @@
+// Metropolis-Hastings with simulated annealing over one scene (the paper's section 5).
+// Each proposal draws a node and a dynamic, scores both directions of it, takes the
+// lower-energy one with probability p_down (0.95) and the other with 1 - p_down, and
+// accepts with the Metropolis-Hastings ratio of the matching reverse proposal. Only the
+// terms that read the moved node are scored, and nothing is allocated per proposal.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "energy/model.h"
+#include "inference/moves.h"
+#include "inference/options.h"
+#include "inference/rng.h"
+
+namespace holistic {
+
+// One row of the annealing trace: the energy after an accepted proposal.
+struct TraceRow {
+  int phase = 0;
+  int iteration = 0;
+  double temperature = 0.0;
+  double total = 0.0;
+  TermValues terms{};  // unweighted
+};
+
+struct SamplerStats {
+  std::int64_t proposals = 0;
+  std::int64_t accepted = 0;
+  std::int64_t uphill_accepted = 0;
+};
+
+class Sampler {
+ public:
+  // The model must be bound to (problem, *state). The sampler keeps pointers.
+  Sampler(const Problem& problem, EnergyModel& model, SceneState* state, const InferOptions& options,
+          Rng* rng);
+
+  // Runs proposals [begin, end) of a phase whose whole schedule is `schedule`
+  // (temperatures follow the position in the full phase).
+  void run(const PhaseSchedule& schedule, int begin, int end, int phase_id);
+
+  // Re-reads the total from scratch (after rebinding the model).
+  void resync();
+  double energy() const { return energy_; }
+  const SamplerStats& stats() const { return stats_; }
+  // When non-null, accepted proposals are appended (allocates; for --trace only).
+  void set_trace(std::vector<TraceRow>* trace);
+
+ private:
+  bool step(double temperature, double step_scale);
+
+  const Problem& problem_;
+  EnergyModel& model_;
+  SceneState* state_;
+  const InferOptions& options_;
+  Rng* rng_;
+  double energy_ = 0.0;
+  SamplerStats stats_;
+  std::vector<TraceRow>* trace_ = nullptr;
+  TermValues trace_terms_{};
+  NodeValue plus_, minus_, twice_;
+};
+
+}  // namespace holistic

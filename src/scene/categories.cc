@@ -1,0 +1,228 @@
+#include "scene/categories.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "scene/actions.h"
+
+namespace holistic {
+
+namespace embedded {
+extern const char* const categories_json;
+}
+
+namespace {
+
+using nlohmann::json;
+
+// Names match when equal after lower-casing and treating ' ', '_' and '-' alike, so
+// "Night Stand", "night_stand" and "night-stand" are one category. Compared in place:
+// find() runs for every label read and must not allocate.
+char fold(char c) {
+  if (c == ' ' || c == '-') return '_';
+  if (c >= 'A' && c <= 'Z') return static_cast<char>(c - 'A' + 'a');
+  return c;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+bool same_name(std::string_view a, std::string_view b) {
+  a = trim(a);
+  b = trim(b);
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (fold(a[i]) != fold(b[i])) return false;
+  }
+  return true;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& reason) {
+  throw std::runtime_error("categories.json: " + path + ": " + reason);
+}
+
+const json& field(const json& obj, const std::string& path, const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) fail(path + "/" + key, "missing required field");
+  return *it;
+}
+
+std::string get_string(const json& v, const std::string& path) {
+  if (!v.is_string()) fail(path, "expected a string");
+  return v.get<std::string>();
+}
+
+bool get_bool(const json& v, const std::string& path) {
+  if (!v.is_boolean()) fail(path, "expected true or false");
+  return v.get<bool>();
+}
+
+Vec3 get_size(const json& v, const std::string& path) {
+  if (!v.is_array() || v.size() != 3) fail(path, "expected an array of 3 numbers");
+  Vec3 out;
+  for (int i = 0; i < 3; ++i) {
+    if (!v[i].is_number()) fail(path + "/" + std::to_string(i), "expected a number");
+    out[i] = v[i].get<double>();
+    if (!std::isfinite(out[i]) || out[i] <= 0.0) {
+      fail(path + "/" + std::to_string(i), "must be a positive finite number of metres");
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> get_strings(const json& obj, const std::string& path, const char* key) {
+  std::vector<std::string> out;
+  auto it = obj.find(key);
+  if (it == obj.end()) return out;
+  const std::string p = path + "/" + key;
+  if (!it->is_array()) fail(p, "expected an array of strings");
+  for (size_t i = 0; i < it->size(); ++i) {
+    out.push_back(get_string((*it)[i], p + "/" + std::to_string(i)));
+  }
+  return out;
+}
+
+}  // namespace
+
+const CategoryTable& CategoryTable::builtin() {
+  static const CategoryTable table = from_json_text(embedded::categories_json);
+  return table;
+}
+
+CategoryTable CategoryTable::from_json_text(std::string_view text) {
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) fail("", "expected a JSON object");
+  const json& list = field(doc, "", "categories");
+  if (!list.is_array() || list.empty()) fail("/categories", "expected a non-empty array");
+
+  CategoryTable table;
+  table.unknown_ = -1;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "/categories/" + std::to_string(i);
+    const json& e = list[i];
+    if (!e.is_object()) fail(path, "expected an object");
+    Category c;
+    c.name = get_string(field(e, path, "name"), path + "/name");
+    c.size_mean_m = get_size(field(e, path, "size_mean_m"), path + "/size_mean_m");
+    c.size_std_m = get_size(field(e, path, "size_std_m"), path + "/size_std_m");
+    if (e.contains("container")) c.container = get_bool(e["container"], path + "/container");
+    if (e.contains("small")) c.small = get_bool(e["small"], path + "/small");
+    c.interactions = get_strings(e, path, "interactions");
+    for (size_t k = 0; k < c.interactions.size(); ++k) {
+      // A misspelt label would silently never match a person's action.
+      const auto a = parse_action(c.interactions[k]);
+      if (!a || !is_interaction(*a)) {
+        fail(path + "/interactions/" + std::to_string(k),
+             "\"" + c.interactions[k] + "\" is not an interaction label");
+      }
+    }
+    c.aliases = get_strings(e, path, "aliases");
+    // A name or alias meaning two categories would make find() depend on table order.
+    std::vector<std::string> spellings = c.aliases;
+    spellings.push_back(c.name);
+    for (const std::string& n : spellings) {
+      for (const Category& other : table.categories_) {
+        bool clash = same_name(n, other.name);
+        for (const std::string& a : other.aliases) clash = clash || same_name(n, a);
+        if (clash) fail(path, "\"" + n + "\" already names category \"" + other.name + "\"");
+      }
+    }
+    if (auto it = e.find("support_prior"); it != e.end()) {
+      const std::string p = path + "/support_prior";
+      if (!it->is_object()) fail(p, "expected an object of parent -> probability");
+      double sum = 0.0;
+      for (const auto& [parent, value] : it->items()) {
+        if (!value.is_number() || !std::isfinite(value.get<double>()) ||
+            value.get<double>() < 0.0) {
+          fail(p + "/" + parent, "expected a probability");
+        }
+        c.support_prior.emplace_back(parent, value.get<double>());
+        sum += value.get<double>();
+      }
+      // The script rounds to 6 decimals; renormalise so the documented sum-to-one holds
+      // exactly, but refuse a table whose priors were edited into something else.
+      if (!c.support_prior.empty()) {
+        if (std::abs(sum - 1.0) > 1e-3) fail(p, "probabilities sum to " + std::to_string(sum));
+        for (auto& [parent, prob] : c.support_prior) prob /= sum;
+      }
+      // Most probable first, so readers (and the sampler) see the likely parents early.
+      std::stable_sort(c.support_prior.begin(), c.support_prior.end(),
+                       [](const auto& a, const auto& b) { return a.second > b.second; });
+    }
+    if (c.name == "unknown") table.unknown_ = static_cast<int>(table.categories_.size());
+    table.categories_.push_back(std::move(c));
+  }
+  if (table.unknown_ < 0) fail("/categories", "no category named \"unknown\"");
+  // Parents are checked once the whole table is known.
+  for (size_t i = 0; i < table.categories_.size(); ++i) {
+    for (const auto& [parent, prob] : table.categories_[i].support_prior) {
+      if (parent != "floor" && parent != "wall" && !table.known(parent)) {
+        fail("/categories/" + std::to_string(i) + "/support_prior/" + parent,
+             "parent is not floor, wall or a category");
+      }
+    }
+  }
+  return table;
+}
+
+int CategoryTable::find(std::string_view name) const {
+  for (int i = 0; i < size(); ++i) {
+    const Category& c = categories_[i];
+    if (same_name(name, c.name)) return i;
+    for (const std::string& a : c.aliases) {
+      if (same_name(name, a)) return i;
+    }
+  }
+  return unknown_;
+}
+
+bool CategoryTable::known(std::string_view name) const {
+  const int i = find(name);
+  return i != unknown_ || same_name(name, categories_[unknown_].name);
+}
+
+double CategoryTable::support_probability(int child, std::string_view parent) const {
+  constexpr double kUnlisted = 1e-3;
+  if (child < 0 || child >= size()) return kUnlisted;
+  const auto& prior = categories_[child].support_prior;
+  // Exact names first: the sampler passes canonical names, so this is the hot path.
+  for (const auto& [name, prob] : prior) {
+    if (name == parent) return prob;
+  }
+  // Then any spelling the table knows ("Night Stand", an alias).
+  std::string_view canonical = parent;
+  if (parent != "floor" && parent != "wall") {
+    if (same_name(parent, "floor")) {
+      canonical = "floor";
+    } else if (same_name(parent, "wall")) {
+      canonical = "wall";
+    } else if (known(parent)) {
+      canonical = categories_[find(parent)].name;
+    }
+  }
+  if (canonical != parent) {
+    for (const auto& [name, prob] : prior) {
+      if (name == canonical) return prob;
+    }
+  }
+  return kUnlisted;
+}
+
+bool CategoryTable::takes_part_in(int category, std::string_view action) const {
+  if (category < 0 || category >= size()) return false;
+  const auto& acts = categories_[category].interactions;
+  return std::find(acts.begin(), acts.end(), action) != acts.end();
+}
+
+}  // namespace holistic

@@ -1,0 +1,31 @@
+// Internals shared by the scene reader and writer (io_json.cc, io_read.cc, io_write.cc).
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+namespace holistic::io_detail {
+
+// Limits on input: deeper nesting or larger files than any scene needs are refused
+// before they can exhaust the stack or memory.
+constexpr std::size_t kMaxDepth = 64;
+constexpr std::size_t kMaxBytes = std::size_t{256} << 20;  // 256 MiB
+
+// "/objects" + 3 -> "/objects/3"; keys are escaped as RFC 6901 JSON pointers.
+std::string path_join(const std::string& path, std::string_view key);
+std::string path_join(const std::string& path, std::size_t index);
+inline std::string path_join(const std::string& path, int index) {
+  return path_join(path, static_cast<std::size_t>(index));
+}
+
+// Parses JSON text, throwing InputError with line and column for syntax errors, and
+// with the JSON path for numbers too large for a double, duplicate keys and nesting
+// deeper than kMaxDepth.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file);
+
+// A number for messages: up to 10 significant digits, no trailing zeros.
+std::string format_number(double value);
+
+}  // namespace holistic::io_detail

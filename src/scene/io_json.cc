@@ -1,0 +1,293 @@
+// The JSON boundary of the scene format: parsing with positions and paths in errors,
+// and the atomic file writes.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "scene/io.h"
+#include "scene/io_internal.h"
+
+namespace holistic {
+
+namespace {
+
+using io_detail::kMaxBytes;
+using io_detail::kMaxDepth;
+using nlohmann::json;
+
+std::string join_message(const std::string& file, const std::string& path,
+                         const std::string& reason) {
+  return path.empty() ? file + ": " + reason : file + ": " + path + ": " + reason;
+}
+
+// 1-based line and column of byte `index` of `text` (the end of the text counts as a
+// position, for errors at the end of input).
+std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::size_t index) {
+  index = std::min(index, text.size());
+  std::size_t line = 1, line_start = 0;
+  for (std::size_t i = 0; i < index; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  }
+  return {line, index - line_start + 1};
+}
+
+// Builds the document like nlohmann's own DOM parser, but remembers where it is, so
+// errors the parser only reports as a byte offset (a number overflowing a double) or
+// does not report at all (duplicate keys) name their JSON path; and stops at kMaxDepth.
+class TrackingSax {
+ public:
+  json root;
+  std::string error_path;    // where parsing stopped
+  std::string error_reason;  // set for errors found here rather than by the parser
+  std::size_t error_position = 0;
+  int error_id = 0;
+  std::string error_what, error_token;
+
+  bool null() { return add(json(nullptr)); }
+  bool boolean(bool v) { return add(json(v)); }
+  bool number_integer(json::number_integer_t v) { return add(json(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return add(json(v)); }
+  bool number_float(json::number_float_t v, const json::string_t&) { return add(json(v)); }
+  bool string(json::string_t& v) { return add(json(std::move(v))); }
+  bool binary(json::binary_t& v) { return add(json::binary(std::move(v))); }
+
+  bool start_object(std::size_t) { return open(json::object()); }
+  bool start_array(std::size_t) { return open(json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool key(json::string_t& k) {
+    if (stack_.back()->contains(k)) {
+      error_path = io_detail::path_join(here(), k);
+      error_reason = "duplicate key \"" + k + "\"";
+      return false;
+    }
+    key_ = k;
+    key_pending_ = true;
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& ex) {
+    error_path = current_child_path();
+    error_position = position;
+    error_id = ex.id;
+    error_what = ex.what();
+    error_token = last_token;
+    return false;
+  }
+
+ private:
+  std::vector<json*> stack_;        // open containers, outermost first
+  std::vector<std::string> paths_;  // JSON path of each open container
+  std::string key_;                 // the last key read in the innermost object
+  bool key_pending_ = false;        // key_ is still waiting for its value
+
+  std::string here() const { return paths_.empty() ? std::string() : paths_.back(); }
+
+  // Path of the value about to be added to the innermost container.
+  std::string current_child_path() const {
+    if (stack_.empty()) return "";
+    if (stack_.back()->is_array()) return io_detail::path_join(here(), stack_.back()->size());
+    // Between members (a stray comma, a missing key) the object itself is the place.
+    return key_pending_ ? io_detail::path_join(here(), key_) : here();
+  }
+
+  json* insert(json&& value) {
+    if (stack_.empty()) {
+      root = std::move(value);
+      return &root;
+    }
+    json& parent = *stack_.back();
+    if (parent.is_array()) {
+      parent.push_back(std::move(value));
+      return &parent.back();
+    }
+    json& slot = parent[key_];
+    key_pending_ = false;
+    slot = std::move(value);
+    return &slot;
+  }
+
+  bool add(json&& value) {
+    insert(std::move(value));
+    return true;
+  }
+
+  bool open(json&& container) {
+    const std::string path = current_child_path();
+    if (stack_.size() >= kMaxDepth) {
+      error_path = path;
+      error_reason = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      return false;
+    }
+    stack_.push_back(insert(std::move(container)));
+    paths_.push_back(path);
+    return true;
+  }
+
+  bool close() {
+    stack_.pop_back();
+    paths_.pop_back();
+    return true;
+  }
+};
+
+}  // namespace
+
+InputError::InputError(std::string file, std::string json_path, std::string reason)
+    : std::runtime_error(join_message(file, json_path, reason)),
+      file_(std::move(file)),
+      json_path_(std::move(json_path)),
+      reason_(std::move(reason)) {}
+
+namespace io_detail {
+
+std::string path_join(const std::string& path, std::string_view key) {
+  std::string out = path;
+  out += '/';
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string path_join(const std::string& path, std::size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+std::string format_number(double value) {
+  std::ostringstream s;
+  s.precision(10);
+  s << value;
+  return s.str();
+}
+
+json parse_json_text(const std::string& text, const std::string& file) {
+  if (text.size() > kMaxBytes) {
+    throw InputError(file, "",
+                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
+                         std::to_string(text.size()) + " bytes)");
+  }
+  TrackingSax sax;
+  if (json::sax_parse(text, &sax)) return std::move(sax.root);
+  if (!sax.error_reason.empty()) throw InputError(file, sax.error_path, sax.error_reason);
+  if (sax.error_id == 406) {
+    // nlohmann reports the position after the literal; the message points at its start.
+    const std::size_t start =
+        sax.error_position - std::min(sax.error_position, sax.error_token.size());
+    const auto [line, column] = line_column(text, start);
+    throw InputError(file, sax.error_path,
+                     "number is not finite: " + sax.error_token +
+                         " is too large for a double (line " + std::to_string(line) + ", column " +
+                         std::to_string(column) + ")");
+  }
+  // The parser counts the offending character as read.
+  const auto [line, column] =
+      line_column(text, sax.error_position == 0 ? 0 : sax.error_position - 1);
+  // Keep nlohmann's description of what it expected, without its own prefix.
+  std::string detail = sax.error_what;
+  if (auto p = detail.find(": "); p != std::string::npos) detail = detail.substr(p + 2);
+  std::string reason = "not valid JSON at line " + std::to_string(line) + ", column " +
+                       std::to_string(column) + ": " + detail;
+  if (!sax.error_path.empty()) reason += " (near " + sax.error_path + ")";
+  throw InputError(file, "", reason);
+}
+
+}  // namespace io_detail
+
+Scene parse_scene_text(const std::string& text, const std::string& file) {
+  return parse_scene_json(io_detail::parse_json_text(text, file), file);
+}
+
+Scene read_scene_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, "", "cannot open: no such file");
+  if (fs::is_directory(st)) throw InputError(path, "", "cannot open: is a directory");
+  if (fs::is_regular_file(st)) {
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > kMaxBytes) {
+      throw InputError(path, "",
+                       "file is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
+                           std::to_string(size) + " bytes)");
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  // Read at most one byte past the limit, so a pipe or special file cannot make us
+  // buffer without bound; parse_json_text then reports the size.
+  std::string text;
+  std::vector<char> buf(1 << 16);
+  while (in && text.size() <= kMaxBytes) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw InputError(path, "", "read error");
+  return parse_scene_text(text, path);
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  // Unique per process and per call, so concurrent writers never share a temp file.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  auto fail = [&](const std::string& what, int err) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + what + ": " + std::strerror(err));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;
+    // Nothing was created, so there is nothing to remove.
+    throw std::runtime_error("cannot write " + path + ": cannot create " + tmp + ": " +
+                             std::strerror(err));
+  }
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      fail("write failed", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // Data on disk before the rename makes it visible: a crash leaves old or new, whole.
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail("fsync failed", err);
+  }
+  if (::close(fd) != 0) fail("close failed", errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
+}
+
+void write_scene_file(const std::string& path, const Scene& scene) {
+  // Serialise fully before touching the file system, so a scene that cannot be written
+  // (a non-finite number) leaves nothing behind.
+  const std::string text =
+      scene_to_json(scene).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  write_text_atomic(path, text + "\n");
+}
+
+}  // namespace holistic

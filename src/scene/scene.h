@@ -1,0 +1,76 @@
+// The parse graph: camera, room layout, objects, humans and their relations, as held in
+// memory. Mirrors the scene document (docs/scene-format.md) field for field; everything
+// is in the world frame of that document (z up, camera at the origin looking along +y).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/box.h"
+#include "geometry/camera.h"
+#include "scene/keypoints.h"
+#include "scene/skeleton.h"
+
+namespace holistic {
+
+struct ImageInfo {
+  std::string path;  // relative to the document's folder; may be empty
+  int width = 0;     // pixels
+  int height = 0;
+};
+
+struct SceneObject {
+  std::string id;
+  std::string label;        // lower-case category name as given
+  int category = -1;        // index into CategoryTable::builtin()
+  std::optional<Rect2> bbox2d;  // the detection, pixels
+  double score = 1.0;       // detector confidence in [0, 1]
+  std::optional<YawBox> box3d;  // world frame
+  std::string source = "detected";  // or "top_down"
+};
+
+struct SceneHuman {
+  std::string id;
+  std::optional<KeypointLayout> keypoint_layout;
+  std::vector<Vec3> keypoints_raw;   // [u, v, score] in keypoint_layout order
+  Keypoints2 keypoints;              // mapped onto the 17 joints (confidence 0 = missing)
+  std::optional<HumanPose> pose;     // from joints3d
+  std::map<std::string, double> actions;  // label -> probability in [0, 1]
+};
+
+struct SupportRelation {
+  std::string child;   // object or human id
+  std::string parent;  // object id, "floor" or "wall"
+};
+struct HoiRelation {
+  std::string human;
+  std::string action;
+  std::string object;
+};
+
+struct Scene {
+  std::optional<ImageInfo> image;
+  Camera camera;
+  bool has_rotation = false;   // cam_from_world (or pitch/roll) was given
+  std::optional<YawBox> layout;
+  std::vector<SceneObject> objects;
+  std::vector<SceneHuman> humans;
+  std::vector<SupportRelation> support;
+  std::vector<HoiRelation> hoi;
+  // Written by infer: term name -> value, and the total.
+  std::map<std::string, double> energy_terms;
+  std::optional<double> energy_total;
+  nlohmann::json meta = nlohmann::json::object();
+
+  // The document as read, so unknown keys survive a read-write round trip.
+  nlohmann::json document = nlohmann::json::object();
+
+  int find_object(const std::string& id) const;  // index or -1
+  int find_human(const std::string& id) const;   // index or -1
+};
+
+}  // namespace holistic

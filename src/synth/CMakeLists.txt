@@ -1,0 +1,2 @@
+add_library(holistic_synth pose_library.cc builder.cc)
+target_link_libraries(holistic_synth PUBLIC holistic_inference)

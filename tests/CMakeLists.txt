@@ -1,0 +1,29 @@
+# One GoogleTest binary per module: tests/<module>_test.cc links holistic_<module>.
+# Tests that read ../shared skip with a message when it is absent.
+set(HOLISTIC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared data folder")
+include(GoogleTest)
+
+add_library(holistic_test_support INTERFACE)
+target_include_directories(holistic_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(holistic_test_support INTERFACE
+  HOLISTIC_SHARED_DIR="${HOLISTIC_SHARED_DIR}"
+  HOLISTIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(holistic_test module)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_test.cc AND TARGET holistic_${module})
+    add_executable(${module}_test ${module}_test.cc ${ARGN})
+    target_link_libraries(${module}_test PRIVATE holistic_${module} holistic_test_support
+                          GTest::gtest_main)
+    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+holistic_test(geometry)
+holistic_test(scene)
+holistic_test(energy)
+holistic_test(inference)
+holistic_test(init)
+holistic_test(learn)
+holistic_test(eval)
+holistic_test(render)
+holistic_test(synth)

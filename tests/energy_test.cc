@@ -1,0 +1,265 @@
+// Energy layer: every term's incremental change equals a full recompute; hand-computed
+// values; invariants; degenerate input; no allocation in local().
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "alloc_counter.h"
+#include "energy/collision.h"
+#include "energy/hoi.h"
+#include "energy/human_2d.h"
+#include "energy/model.h"
+#include "energy/object_2d.h"
+#include "energy/prior.h"
+#include "energy/support.h"
+#include "term_check.h"
+
+namespace holistic {
+namespace {
+
+using testing::expect_incremental_equals_full;
+using testing::random_problem;
+
+TEST(IncrementalEnergy, EveryTermMatchesFullRecomputeOnSmallScenes) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Problem P;
+    SceneState S;
+    random_problem(8, 3, seed, &P, &S);
+    EnergyModel model;
+    expect_incremental_equals_full(model, P, S, 1500, seed * 7);
+  }
+}
+
+TEST(IncrementalEnergy, EveryTermMatchesFullRecomputeOnACrowdedRoom) {
+  // 60 objects: exercises the collision grid (many cells, entities spanning several).
+  Problem P;
+  SceneState S;
+  random_problem(60, 4, 99, &P, &S);
+  EnergyModel model;
+  expect_incremental_equals_full(model, P, S, 3000, 5);
+}
+
+// A 1 m x 1 m x 0.75 m table on the floor and a 0.4 m cube on it, half over its edge and
+// 0.1 m above the top: hand-computed energies.
+struct TwoObjects {
+  Problem P;
+  SceneState S;
+  TwoObjects() {
+    P.K << 500, 0, 320, 0, 500, 240, 0, 0, 1;
+    P.image_width = 640;
+    P.image_height = 480;
+    S.camera.set(P.K, 0, 0);
+    S.layout.center = Vec3(0, 3, 0);
+    S.layout.size = Vec3(4, 4, 2.8);  // floor at z = -1.4
+    ObjectObservation o;
+    o.size_mean_m = Vec3(1, 1, 0.75);
+    o.size_std_m = Vec3(0.5, 0.5, 0.25);
+    P.objects = {o, o};
+    YawBox table{Vec3(0, 3, -1.4 + 0.375), Vec3(1, 1, 0.75), 0};
+    YawBox cube{Vec3(0.5, 3, -1.4 + 0.75 + 0.1 + 0.2), Vec3(0.4, 0.4, 0.4), 0};
+    S.objects = {table, cube};
+    P.support = {{P.object_node(0), ParentKind::kFloor, -1}, {P.object_node(1), ParentKind::kObject, 0}};
+  }
+};
+
+TEST(SupportTerm, HandComputedTwoObjectScene) {
+  TwoObjects s;
+  SupportTerm term;
+  term.bind(s.P, s.S);
+  // Table on the floor: 0. Cube: E_o = 1 - 0.5 (half its footprint over the table),
+  // E_height = 0.1 m.
+  EXPECT_NEAR(term.value(StateView(s.S)), 0.5 + 0.1, 1e-12);
+  EXPECT_NEAR(term.local(StateView(s.S), s.P.object_node(0)), 0.6, 1e-12);  // as the parent
+}
+
+TEST(CollisionTerm, HandComputedOverlapAndOutside) {
+  TwoObjects s;
+  // Sink the cube 0.2 m into the table: overlap 0.2 (x) * 0.4 (y) * 0.1 (z) = 0.008 m^3.
+  s.S.objects[1].center.z() = -1.4 + 0.75 + 0.2 - 0.1;
+  // Move the table so 0.1 m of its width leaves the room through the +x wall at x = 2.
+  s.S.objects[0].center.x() = 1.6;
+  s.S.objects[1].center.x() = 1.6 + 0.5;
+  CollisionTerm term;
+  term.bind(s.P, s.S);
+  const double table_outside = 0.1 * 1.0 * 0.75;
+  const double cube_outside = 0.3 * 0.4 * 0.4;  // cube spans x 1.9 .. 2.3
+  const double overlap = 0.2 * 0.4 * 0.1;      // table x up to 2.1
+  EXPECT_NEAR(term.value(StateView(s.S)), table_outside + cube_outside + overlap, 1e-12);
+  EXPECT_NEAR(term.pair_volume(StateView(s.S), 0, 1), overlap, 1e-12);
+}
+
+TEST(CollisionTerm, ContainersAndInteractingPairsAreExempt) {
+  TwoObjects s;
+  s.S.objects[1].center = s.S.objects[0].center;  // cube inside the table
+  s.P.objects[0].container = true;
+  CollisionTerm term;
+  term.bind(s.P, s.S);
+  EXPECT_EQ(term.pair_volume(StateView(s.S), 0, 1), 0.0);
+  s.P.objects[0].container = false;
+  term.bind(s.P, s.S);
+  EXPECT_NEAR(term.pair_volume(StateView(s.S), 0, 1), 0.4 * 0.4 * 0.4, 1e-12);
+}
+
+TEST(HumanVolume, PartsCoverTheBodyAndSoleIsOnTheFloor) {
+  Rng rng(3);
+  HumanPose p = testing::random_pose(rng, Vec3(0, 3, -0.45), false);
+  p.scale = 1.0;
+  const HumanGeometry g = HumanGeometry::from_pose(p);
+  // The body boxes contain every joint but the arms'.
+  for (int j : {kPelvis, kRightKnee, kLeftAnkle, kSpine, kThorax, kNeck, kHeadTop}) {
+    bool inside = false;
+    for (const YawBox& b : g.parts) inside = inside || b.contains(g.joints[j]);
+    EXPECT_TRUE(inside) << joint_name(j);
+  }
+  EXPECT_NEAR(g.sole_z(), std::min(g.joints[kLeftAnkle].z(), g.joints[kRightAnkle].z()) - kAnkleHeightM, 1e-12);
+  for (const YawBox& b : g.parts) EXPECT_GE(b.bottom_z(), g.bottom_z - 1e-12);
+  EXPECT_GT(g.bound_radius, 0.1);
+}
+
+TEST(HoiTerm, EnergyIsInvariantToTurningPersonAndObjectTogether) {
+  const HoiPriors& priors = HoiPriors::builtin();
+  Rng rng(11);
+  for (int a = 0; a < kNumInteractions; ++a) {
+    ASSERT_TRUE(priors.has(static_cast<Action>(a))) << action_name(a);
+    const HoiPrior& prior = priors[static_cast<Action>(a)];
+    HumanPose p = testing::random_pose(rng, Vec3(0.3, 2.5, -0.8), true);
+    const HumanGeometry g = HumanGeometry::from_pose(p);
+    const Vec3 object = prior.best_center(g.joints, p.yaw) + Vec3(0.05, -0.03, 0.02);
+    const double e = prior.energy(g.joints, p.yaw, object);
+    // Turn both about the pelvis by 1.1 rad.
+    const double turn = 1.1, c = std::cos(turn), s = std::sin(turn);
+    auto rot = [&](const Vec3& v) {
+      const Vec3 d = v - p.pelvis_in_world;
+      return Vec3(p.pelvis_in_world.x() + c * d.x() - s * d.y(), p.pelvis_in_world.y() + s * d.x() + c * d.y(), v.z());
+    };
+    HumanPose turned = p;
+    turned.yaw += turn;
+    const HumanGeometry gt = HumanGeometry::from_pose(turned);
+    EXPECT_NEAR(prior.energy(gt.joints, turned.yaw, rot(object)), e, 1e-9) << action_name(a);
+    // The mean offset is the minimum.
+    EXPECT_LT(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), e + 1e-12);
+    EXPECT_NEAR(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), prior.log_normalizer, 1e-9);
+  }
+}
+
+TEST(HoiPriors, HandComputedGaussianEnergy) {
+  HoiPrior p;
+  p.key_joints = {kPelvis};
+  p.mean_m = Vec3(0.1, 0, 0);
+  p.cov_m2 = Vec3(0.01, 0.04, 0.09).asDiagonal();
+  p.finalize();
+  // Offset (0.2, 0.2, 0.3): Mahalanobis^2 = 1 + 1 + 1 = 3.
+  const double log_norm = 0.5 * (3 * std::log(2 * M_PI) + std::log(0.01 * 0.04 * 0.09));
+  EXPECT_NEAR(p.energy(Vec3(0.2, 0.2, 0.3)), 1.5 + log_norm, 1e-12);
+  EXPECT_THROW(HoiPriors::from_json_text(R"({"actions": {"sit": {"key_joints": [0], "mean_m": [0,0],
+      "cov_m2": [[1,0,0],[0,1,0],[0,0,1]]}}})"), std::runtime_error);
+  EXPECT_THROW(HoiPriors::from_json_text(R"({"actions": {"sit": {"key_joints": [0], "mean_m": [0,0,0],
+      "cov_m2": [[1,0,0],[0,-1,0],[0,0,1]]}}})"), std::runtime_error);
+  // Round trip of the shipped priors.
+  const HoiPriors again = HoiPriors::from_json_text(HoiPriors::builtin().to_json_text());
+  EXPECT_NEAR(again[kSit].energy(Vec3(0.1, 0.1, -0.1)), HoiPriors::builtin()[kSit].energy(Vec3(0.1, 0.1, -0.1)), 1e-12);
+}
+
+TEST(Object2dTerm, PerfectFitScoresZeroAndBehindTheCameraScoresOne) {
+  TwoObjects s;
+  ConvexPolygon hull;
+  projected_hull(s.S.objects[0], s.S.camera.camera, &hull);
+  s.P.objects[0].bbox2d = bounding_rect(hull);
+  s.P.objects[1].bbox2d = Rect2{0, 0, 10, 10};
+  s.S.objects[1].center = Vec3(0, -3, 0);  // behind the camera
+  Object2dTerm term;
+  term.bind(s.P, s.S);
+  // A box's hull is not its bounding rectangle; the IoU of the two is their area ratio.
+  const double ratio = polygon_area(hull) / bounding_rect(hull).area();
+  EXPECT_NEAR(term.local(StateView(s.S), s.P.object_node(0)), 1.0 - ratio, 1e-9);
+  EXPECT_EQ(term.local(StateView(s.S), s.P.object_node(1)), 1.0);
+}
+
+TEST(Human2dTerm, HandComputedPixelError) {
+  Camera cam;
+  cam.K << 500, 0, 320, 0, 500, 240, 0, 0, 1;
+  Joints3 joints = zero_joints();
+  for (auto& j : joints) j = Vec3(0, 4, 0);  // all project to the principal point
+  Keypoints2 kp;
+  kp.uv.fill(Vec2(320, 240));
+  kp.confidence.fill(0.0);
+  kp.uv[0] = Vec2(323, 244);  // 5 px off, weight 1
+  kp.confidence[0] = 1.0;
+  kp.uv[1] = Vec2(320, 250);  // 10 px off, weight 0.5
+  kp.confidence[1] = 0.5;
+  EXPECT_NEAR(Human2dTerm::pixel_error(joints, cam, kp, 800), (5.0 + 0.5 * 10.0) / 1.5, 1e-12);
+  joints[0] = Vec3(0, -1, 0);  // behind: counts as the penalty
+  EXPECT_NEAR(Human2dTerm::pixel_error(joints, cam, kp, 800), (800 + 5.0) / 1.5, 1e-12);
+}
+
+TEST(PriorTerm, TurnedBoxesAreNotPenalisedForSwappedWidthAndDepth) {
+  const Vec3 mean(1.2, 0.6, 0.75), sd(0.2, 0.1, 0.1);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(0.6, 1.2, 0.75), mean, sd), 0.0, 1e-12);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.4, 0.6, 0.85), mean, sd), 0.5 * (1 + 1), 1e-12);
+}
+
+TEST(EnergyModel, FiniteOnDegenerateStates) {
+  Problem P;
+  SceneState S;
+  random_problem(6, 2, 4, &P, &S);
+  S.objects[0].size = Vec3(0, 0, 0);       // zero-size box
+  S.objects[1].center = Vec3(0, -2, -1);   // behind the camera
+  S.objects[2].center = Vec3(0, 0, 0);     // at the optical centre
+  S.humans[0].pose.pelvis_in_world = Vec3(0, -1, 0);
+  S.humans[0].update();
+  EnergyModel model;
+  model.bind(P, S);
+  const TermValues v = model.terms(StateView(S));
+  for (int t = 0; t < kNumTerms; ++t) EXPECT_TRUE(std::isfinite(v[t])) << term_name(t);
+  EXPECT_TRUE(std::isfinite(model.total(StateView(S))));
+}
+
+TEST(EnergyModel, DisabledTermsAreNeitherCountedNorRead) {
+  Problem P;
+  SceneState S;
+  random_problem(6, 2, 4, &P, &S);
+  EnergyModel model;
+  model.set_enabled(kSupport, false);
+  model.set_enabled(kCollision, false);
+  model.bind(P, S);
+  const TermValues v = model.terms(StateView(S));
+  double expected = 0.0;
+  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior}) expected += model.weights()[t] * v[t];
+  EXPECT_NEAR(model.total(StateView(S)), expected, 1e-9);
+  EXPECT_GT(v[kCollision], 0.0);  // the scene does collide; the model just ignores it
+}
+
+TEST(EnergyModel, LocalEvaluationAllocatesNothing) {
+  Problem P;
+  SceneState S;
+  random_problem(20, 3, 8, &P, &S);
+  EnergyModel model;
+  model.bind(P, S);
+  Rng rng(1);
+  NodeValue v;
+  double sink = 0;
+  const long before = g_allocs.load();
+  for (int m = 0; m < 2000; ++m) {
+    const NodeId node = rng.index(P.num_nodes());
+    testing::random_value(P, S, node, rng, &v);
+    sink += model.local(StateView(S, P, node, v), node) - model.local(StateView(S), node);
+    testing::store_value(P, node, v, &S);
+    model.commit(S, node);
+  }
+  EXPECT_EQ(g_allocs.load(), before);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(EnergyWeights, ValidateRejectsNegativeAndNaN) {
+  EnergyWeights w;
+  std::string why;
+  EXPECT_TRUE(w.validate(&why));
+  w.hoi = -1;
+  EXPECT_FALSE(w.validate(&why));
+  EXPECT_NE(why.find("hoi"), std::string::npos);
+  w.hoi = NAN;
+  EXPECT_FALSE(w.validate(&why));
+}
+
+}  // namespace
+}  // namespace holistic
