@@ -9,10 +9,12 @@ target_compile_definitions(holistic_test_support INTERFACE
   HOLISTIC_SHARED_DIR="${HOLISTIC_SHARED_DIR}"
   HOLISTIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# holistic_test(<module> [extra libraries]): tests may build their scenes with higher
+# layers (e.g. the synth builder), never the other way round.
 function(holistic_test module)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_test.cc AND TARGET holistic_${module})
-    add_executable(${module}_test ${module}_test.cc ${ARGN})
-    target_link_libraries(${module}_test PRIVATE holistic_${module} holistic_test_support
+    add_executable(${module}_test ${module}_test.cc)
+    target_link_libraries(${module}_test PRIVATE holistic_${module} ${ARGN} holistic_test_support
                           GTest::gtest_main)
     gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60)
   endif()
@@ -21,7 +23,7 @@ endfunction()
 holistic_test(geometry)
 holistic_test(scene)
 holistic_test(energy)
-holistic_test(inference)
+holistic_test(inference holistic_synth)
 holistic_test(init)
 holistic_test(learn)
 holistic_test(eval)

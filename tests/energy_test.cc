@@ -25,7 +25,8 @@ TEST(IncrementalEnergy, EveryTermMatchesFullRecomputeOnSmallScenes) {
     Problem P;
     SceneState S;
     random_problem(8, 3, seed, &P, &S);
-    EnergyModel model;
+    EnergyModel model(EnergyWeights{}, HoiPriors::builtin(),
+                      seed % 2 ? Object2dShape::kRect : Object2dShape::kHull);
     expect_incremental_equals_full(model, P, S, 1500, seed * 7);
   }
 }
@@ -167,12 +168,17 @@ TEST(Object2dTerm, PerfectFitScoresZeroAndBehindTheCameraScoresOne) {
   s.P.objects[0].bbox2d = bounding_rect(hull);
   s.P.objects[1].bbox2d = Rect2{0, 0, 10, 10};
   s.S.objects[1].center = Vec3(0, -3, 0);  // behind the camera
-  Object2dTerm term;
-  term.bind(s.P, s.S);
+  Object2dTerm rect_term;  // the default: the hull's bounding rectangle
+  rect_term.bind(s.P, s.S);
+  EXPECT_NEAR(rect_term.local(StateView(s.S), s.P.object_node(0)), 0.0, 1e-12);
+  EXPECT_EQ(rect_term.local(StateView(s.S), s.P.object_node(1)), 1.0);
+  Object2dTerm hull_term(Object2dShape::kHull);
+  hull_term.bind(s.P, s.S);
   // A box's hull is not its bounding rectangle; the IoU of the two is their area ratio.
   const double ratio = polygon_area(hull) / bounding_rect(hull).area();
-  EXPECT_NEAR(term.local(StateView(s.S), s.P.object_node(0)), 1.0 - ratio, 1e-9);
-  EXPECT_EQ(term.local(StateView(s.S), s.P.object_node(1)), 1.0);
+  EXPECT_LT(ratio, 0.99);  // seen from above its front face, the hull cuts two corners
+  EXPECT_NEAR(hull_term.local(StateView(s.S), s.P.object_node(0)), 1.0 - ratio, 1e-9);
+  EXPECT_EQ(hull_term.local(StateView(s.S), s.P.object_node(1)), 1.0);
 }
 
 TEST(Human2dTerm, HandComputedPixelError) {

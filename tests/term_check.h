@@ -101,6 +101,7 @@ inline void random_problem(int num_objects, int num_humans, std::uint64_t seed, 
     }
     P->support.push_back(e);
   }
+  P->reset_movable();
 }
 
 // A random new value for `node` (large steps: the check is about bookkeeping, not

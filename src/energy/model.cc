@@ -40,11 +40,12 @@ bool EnergyWeights::validate(std::string* error) const {
   return true;
 }
 
-EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors) : weights_(weights) {
+EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors, Object2dShape shape)
+    : weights_(weights) {
   terms_[kSupport] = std::make_unique<SupportTerm>();
   terms_[kCollision] = std::make_unique<CollisionTerm>();
   terms_[kHoi] = std::make_unique<HoiTerm>(priors);
-  terms_[kObjects2d] = std::make_unique<Object2dTerm>();
+  terms_[kObjects2d] = std::make_unique<Object2dTerm>(shape);
   terms_[kHumans2d] = std::make_unique<Human2dTerm>();
   terms_[kPrior] = std::make_unique<PriorTerm>();
   enabled_.fill(true);

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "energy/hoi_prior.h"
+#include "energy/object_2d.h"
 #include "energy/term.h"
 
 namespace holistic {
@@ -24,7 +25,7 @@ struct EnergyWeights {
   double collision = 20.0;
   double hoi = 1.0;
   double objects_2d = 4.0;
-  double humans_2d = 0.05;
+  double humans_2d = 1.0;
   double prior = 0.5;
   // Each finite and >= 0; on failure returns false and says why.
   bool validate(std::string* error) const;
@@ -36,7 +37,8 @@ using TermValues = std::array<double, kNumTerms>;
 class EnergyModel {
  public:
   explicit EnergyModel(const EnergyWeights& weights = {},
-                       const HoiPriors& priors = HoiPriors::builtin());
+                       const HoiPriors& priors = HoiPriors::builtin(),
+                       Object2dShape objects_2d_shape = Object2dShape::kRect);
   // Switches a term off (weight 0 and not read), for the ablations.
   void set_enabled(int term, bool enabled) { enabled_[term] = enabled; }
   bool enabled(int term) const { return enabled_[term]; }

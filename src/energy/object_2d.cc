@@ -2,10 +2,13 @@
 
 namespace holistic {
 
-double projected_iou(const YawBox& box, const Camera& camera, const Rect2& detection) {
+double projected_iou(const YawBox& box, const Camera& camera, const Rect2& detection,
+                     Object2dShape shape) {
   ConvexPolygon hull;
   projected_hull(box, camera, &hull);
-  return hull.empty() ? 0.0 : iou_polygon_rect(hull, detection);
+  if (hull.empty()) return 0.0;
+  return shape == Object2dShape::kHull ? iou_polygon_rect(hull, detection)
+                                       : rect_iou(bounding_rect(hull), detection);
 }
 
 void Object2dTerm::bind(const Problem& problem, const SceneState&) {
@@ -22,7 +25,7 @@ void Object2dTerm::bind(const Problem& problem, const SceneState&) {
 
 double Object2dTerm::factor_value(int f, const StateView& view) const {
   const int i = object_of_factor_[f];
-  return 1.0 - projected_iou(view.object(i), view.camera().camera, *problem_->objects[i].bbox2d);
+  return 1.0 - projected_iou(view.object(i), view.camera().camera, *problem_->objects[i].bbox2d, shape_);
 }
 
 }  // namespace holistic

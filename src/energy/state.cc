@@ -8,6 +8,11 @@ bool Problem::interacts(int human, int object) const {
   return false;
 }
 
+void Problem::reset_movable() {
+  movable.clear();
+  for (NodeId n = kFirstObjectNode; n < num_nodes(); ++n) movable.push_back(n);
+}
+
 void CameraState::set(const Mat3& K, double pitch, double roll) {
   pitch_rad = pitch;
   roll_rad = roll;

@@ -64,7 +64,12 @@ struct Problem {
   std::vector<HumanObservation> humans;
   std::vector<SupportEdge> support;
   std::vector<HoiEdge> hoi;
+  // Object and human nodes the sampler may move (all of them unless a phase holds some
+  // still); see reset_movable().
+  std::vector<NodeId> movable;
 
+  // Makes every object and human movable.
+  void reset_movable();
   int num_objects() const { return static_cast<int>(objects.size()); }
   int num_humans() const { return static_cast<int>(humans.size()); }
   int num_nodes() const { return kFirstObjectNode + num_objects() + num_humans(); }

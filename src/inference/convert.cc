@@ -114,6 +114,7 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     P.hoi.push_back({h, *a, o});
   }
   out.fixed_hoi_edges = static_cast<int>(P.hoi.size());
+  P.reset_movable();
   return out;
 }
 

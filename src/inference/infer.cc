@@ -15,7 +15,8 @@ class Pipeline {
  public:
   Pipeline(const Scene& scene, const InferOptions& options)
       : options_(options), categories_(CategoryTable::builtin()), priors_(HoiPriors::builtin()),
-        converted_(to_problem(scene, categories_)), model_(options.weights, priors_),
+        converted_(to_problem(scene, categories_)),
+        model_(options.weights, priors_, options.objects_2d_hull ? Object2dShape::kHull : Object2dShape::kRect),
         rng_(options.seed) {
     if (!options.use_physics) {
       model_.set_enabled(kSupport, false);
@@ -27,17 +28,33 @@ class Pipeline {
   InferReport run() {
     Problem& P = converted_.problem;
     SceneState& S = converted_.state;
-    if (!converted_.support_given) choose_support(S, options_, categories_, &P);
+    // Phase 1 leaves the interaction energy out, but a person sitting in a chair must not
+    // push it away as a collision: interactions matched on the initial state hold the
+    // relations (collision exemptions, who sits on what) until phase 2 re-matches them.
+    if (options_.use_hoi)
+      match_interactions(S, options_, priors_, categories_, converted_.fixed_hoi_edges, &P);
+    if (!converted_.support_given || options_.use_hoi) choose_support(S, options_, categories_, &P);
     model_.bind(P, S);
     Sampler sampler(P, model_, &S, options_, &rng_);
     if (options_.record_trace) sampler.set_trace(&report_.trace);
     report_.terms_before = model_.terms(StateView(S));
     report_.total_before = sampler.energy();
 
-    // Phase 1: interactions play no part yet (input-given edges only hold relations).
+    // Phase 1: interactions play no part yet. Objects in someone's hands are held where
+    // they are: with no support and a 10 cm box, nothing else fixes their depth, and a
+    // free random walk would carry them out of reach of the matching in phase 2.
     model_.set_enabled(kHoi, false);
+    P.reset_movable();
+    std::erase_if(P.movable, [&](NodeId n) {
+      if (!P.is_object_node(n)) return false;
+      for (const HoiEdge& e : P.hoi)
+        if (e.object == P.object_index(n) && (e.action == kRead || e.action == kCall || e.action == kHold))
+          return true;
+      return false;
+    });
     rebind(sampler);
     anneal(sampler, options_.phase1, 1, "physics_and_likelihood");
+    P.reset_movable();
 
     if (options_.use_hoi) {
       PhaseReport p2{"match_interactions"};
@@ -56,6 +73,7 @@ class Pipeline {
       created_ = sample_top_down(options_, priors_, categories_, &S, &P);
       if (!created_.empty()) {
         choose_support(S, options_, categories_, &P);
+        P.reset_movable();
         rebind(sampler);
         anneal(sampler, options_.phase4, 4, "top_down_refine");
         report_.phases.back().matched = P.num_objects() - before;

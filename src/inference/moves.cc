@@ -14,7 +14,7 @@ Vec3 along_ray(const Vec3& p) {
 
 Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng& rng) {
   Move m;
-  const int entities = problem.num_objects() + problem.num_humans();
+  const int entities = static_cast<int>(problem.movable.size());
   const double u = rng.uniform();
   const StepSizes& s = o.steps;
   if (u < o.camera_move_probability) {
@@ -32,9 +32,8 @@ Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng&
       m.step = s.floor_m;
     }
   } else {
-    const int e = rng.index(entities);
-    const bool object = e < problem.num_objects();
-    m.node = object ? problem.object_node(e) : problem.human_node(e - problem.num_objects());
+    m.node = problem.movable[rng.index(entities)];
+    const bool object = problem.is_object_node(m.node);
     // Objects: 4 translations, rotate, scale, scale one axis; humans: no per-axis scale.
     const int k = rng.index(object ? 7 : 6);
     m.dynamic = static_cast<Dynamic>(k);

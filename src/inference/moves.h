@@ -28,7 +28,8 @@ struct Move {
   double step = 0.0;  // metres, radians or log-scale
 };
 
-// Draws a node and a dynamic for it, with a step scaled by `step_scale` in (0, 1].
+// Draws a node (the camera, the layout or one of problem.movable) and a dynamic for it,
+// with a step scaled by `step_scale` in (0, 1].
 Move draw_move(const Problem& problem, const InferOptions& options, double step_scale, Rng& rng);
 
 // Writes into *out the value of move.node after applying the move `multiple` times

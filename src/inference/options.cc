@@ -37,7 +37,9 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("camera_move_probability", o.camera_move_probability);
   fn("support_lambda", o.support_lambda);
   fn("hoi_action_threshold", o.hoi_action_threshold);
-  fn("hoi_gate_nats", o.hoi_gate_nats);
+  fn("hoi_match_radius_m", o.hoi_match_radius_m);
+  fn("scene_scale_probability", o.scene_scale_probability);
+  fn("steps.scene_scale_log", o.steps.scene_scale_log);
   fn("top_down_threshold", o.top_down_threshold);
 }
 
@@ -77,8 +79,8 @@ bool InferOptions::validate(std::string* error) const {
       return fail("phase temperatures need 0 < t_end <= t_start");
   if (downhill_probability <= 0.5 || downhill_probability >= 1)
     return fail("downhill_probability must be in (0.5, 1)");
-  if (layout_move_probability + camera_move_probability >= 1)
-    return fail("layout_move_probability + camera_move_probability must be below 1");
+  if (layout_move_probability + camera_move_probability + scene_scale_probability >= 1)
+    return fail("layout, camera and scene-scale move probabilities must sum below 1");
   if (hoi_action_threshold > 1 || top_down_threshold > 1)
     return fail("action thresholds are probabilities in [0, 1]");
   if (steps.min_step_fraction > 1) return fail("steps.min_step_fraction must be in [0, 1]");
@@ -101,7 +103,7 @@ void InferOptions::update_from_json(const nlohmann::json& config) {
   };
   visit_numbers(*this, take);
   visit_ints(*this, take);
-  for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace"}) {
+  for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace", "/objects_2d_hull"}) {
     auto it = flat.find(name);
     if (it == flat.end()) continue;
     const std::string key = std::string(name).substr(1);
@@ -110,7 +112,10 @@ void InferOptions::update_from_json(const nlohmann::json& config) {
       seed = it->get<std::uint64_t>();
     } else {
       if (!it->is_boolean()) throw std::runtime_error(std::string(name) + ": must be true or false");
-      (key == "use_hoi" ? use_hoi : key == "use_physics" ? use_physics : record_trace) = it->get<bool>();
+      (key == "use_hoi"       ? use_hoi
+       : key == "use_physics" ? use_physics
+       : key == "record_trace" ? record_trace
+                              : objects_2d_hull) = it->get<bool>();
     }
     flat.erase(it);
   }
@@ -131,6 +136,7 @@ nlohmann::json InferOptions::to_json() const {
   flat["/use_hoi"] = use_hoi;
   flat["/use_physics"] = use_physics;
   flat["/record_trace"] = record_trace;
+  flat["/objects_2d_hull"] = objects_2d_hull;
   return flat.unflatten();
 }
 

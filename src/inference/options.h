@@ -30,6 +30,7 @@ struct StepSizes {
   double human_scale_log = 0.02;
   double wall_m = 0.15;
   double floor_m = 0.04;
+  double scene_scale_log = 0.03;  // the global move: the whole scene scaled about the camera
   double camera_rad = 0.01;
   double min_step_fraction = 0.15;
 };
@@ -40,21 +41,24 @@ struct InferOptions {
   bool use_physics = true;  // false: the paper's "w/o physics" ablation (support, collision)
   EnergyWeights weights;
 
-  PhaseSchedule phase1{8000, 1.0, 0.01};   // physics + likelihood, no interactions
-  PhaseSchedule phase3{8000, 0.3, 0.005};  // full energy
+  PhaseSchedule phase1{8000, 0.3, 0.005};  // physics + likelihood, no interactions
+  PhaseSchedule phase3{8000, 0.1, 0.005};  // full energy
   PhaseSchedule phase4{2000, 0.1, 0.005};  // refinement after top-down sampling
   StepSizes steps;
 
   double downhill_probability = 0.95;  // of taking the lower-energy direction
-  double layout_move_probability = 0.06;
+  double layout_move_probability = 0.05;
   double camera_move_probability = 0.03;  // 0 keeps pitch and roll fixed
 
   double support_lambda = 1.0;       // lambda_s in the support choice
   int support_reselect_every = 2000; // proposals between support re-choices (0: never)
   double hoi_action_threshold = 0.5; // action probability for phase 2 matching
-  double hoi_gate_nats = 12.0;       // max Mahalanobis^2/2 of a match ("or none")
+  double hoi_match_radius_m = 1.0;   // farthest object centre from the prior's best
+                                     // place that a match accepts ("or none")
   double top_down_threshold = 0.6;   // action probability for phase 4 sampling
 
+  double scene_scale_probability = 0.02;  // of the global camera-height move
+  bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;
 
   bool validate(std::string* error) const;

@@ -27,7 +27,12 @@ bool choose_support(const SceneState& state, const InferOptions& options,
   const StateView view(state);
   std::vector<SupportEdge> chosen;
   const int no = problem->num_objects();
+  std::vector<bool> held(no, false);
+  for (const HoiEdge& e : problem->hoi)
+    if (e.action == kRead || e.action == kCall || e.action == kHold) held[e.object] = true;
   for (int i = 0; i < no; ++i) {
+    // An object in a person's hands rests on neither furniture nor floor.
+    if (held[i]) continue;
     const NodeId child = problem->object_node(i);
     const int cat = problem->objects[i].category;
     const YawBox& box = state.objects[i];
@@ -91,11 +96,14 @@ int match_interactions(const SceneState& state, const InferOptions& options,
       if (!priors.has(action) || problem->humans[h].actions[a] < options.hoi_action_threshold) continue;
       if (matched_object(*problem, h, action) >= 0) continue;  // given in the input
       const HoiPrior& prior = priors[action];
-      const double floor_energy = prior.log_normalizer;  // energy at the mean offset
+      // The gate is a distance, not an energy: before inference the state is off by
+      // decimetres, many standard deviations of a hand-held object's prior.
+      const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
       for (int i = 0; i < problem->num_objects(); ++i) {
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
+        if ((state.objects[i].center - best).norm() > options.hoi_match_radius_m) continue;
         const double k = prior.energy(g.joints, g.pose.yaw, state.objects[i].center);
-        if (k - floor_energy <= options.hoi_gate_nats) candidates.push_back({k, h, action, i});
+        candidates.push_back({k, h, action, i});
       }
     }
   }

@@ -1,7 +1,8 @@
 // Choosing the relations of the parse graph between sampling runs:
 //  - support (paper eq. 7): each object's parent is the argmin over the floor, the walls
 //    and the objects below it of E_o + E_height - lambda_s log p_spt(child, parent);
-//    a person stands on the floor, or sits on the seat of their `sit` interaction;
+//    a person stands on the floor, or sits on the seat of their `sit` interaction; an
+//    object held in a `read`, `call` or `hold` interaction has no support edge;
 //  - interactions (phase 2): each confident interaction action of a person is matched to
 //    the compatible object of least interaction energy, or to none when even that is
 //    beyond the gate;

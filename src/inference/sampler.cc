@@ -12,6 +12,10 @@ Sampler::Sampler(const Problem& problem, EnergyModel& model, SceneState* state,
 }
 
 void Sampler::resync() {
+  // Scratch states for the global move, sized once so copies into them never allocate.
+  scratch_plus_ = *state_;
+  scratch_minus_ = *state_;
+  scratch_twice_ = *state_;
   const StateView view(*state_);
   energy_ = model_.total(view);
   if (trace_) trace_terms_ = model_.terms(view);
@@ -43,10 +47,40 @@ void Sampler::run(const PhaseSchedule& schedule, int begin, int end, int phase_i
   }
 }
 
+template <typename Beyond>
+int Sampler::decide(double temperature, double d_plus, double d_minus, Beyond&& beyond) {
+  const double p = options_.downhill_probability;
+  // Which direction is downhill; a tie picks either with probability 1/2.
+  auto choice_probability = [&](double chosen, double other) {
+    if (chosen < other) return p;
+    if (chosen > other) return 1.0 - p;
+    return 0.5;
+  };
+  const bool take_plus = rng_->uniform() < choice_probability(d_plus, d_minus);
+  const double d = take_plus ? d_plus : d_minus;
+  const double q_forward = take_plus ? choice_probability(d_plus, d_minus)
+                                     : choice_probability(d_minus, d_plus);
+  if (!(d < INFINITY)) return 0;  // infeasible or NaN: never accepted
+
+  // From the proposed state, the reverse proposal picks between the current state
+  // (energy -d relative to it) and one more step beyond. Its probability is only needed
+  // when the acceptance test is not already decided by its two possible values.
+  const double boltzmann = std::exp(-d / temperature);
+  const double u = rng_->uniform();
+  if (u < std::min(1.0, (1.0 - p) / q_forward * boltzmann)) return take_plus ? 1 : -1;
+  if (u >= std::min(1.0, p / q_forward * boltzmann)) return 0;
+  const double d_beyond = beyond(take_plus ? 1.0 : -1.0);
+  const double q_reverse = choice_probability(-d, d_beyond - d);
+  if (u < std::min(1.0, q_reverse / q_forward * boltzmann)) return take_plus ? 1 : -1;
+  return 0;
+}
+
 bool Sampler::step(double temperature, double step_scale) {
+  ++stats_.proposals;
+  if (options_.scene_scale_probability > 0 && rng_->uniform() < options_.scene_scale_probability)
+    return global_step(temperature, step_scale);
   const Move move = draw_move(problem_, options_, step_scale, *rng_);
   const NodeId node = move.node;
-  ++stats_.proposals;
 
   load_node(*state_, problem_, node, &plus_);
   minus_ = plus_;
@@ -57,47 +91,14 @@ bool Sampler::step(double temperature, double step_scale) {
   const double e0 = model_.local(before, node);
   const double d_plus = model_.local(StateView(*state_, problem_, node, plus_), node) - e0;
   const double d_minus = model_.local(StateView(*state_, problem_, node, minus_), node) - e0;
+  const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
+    twice_ = dir > 0 ? plus_ : minus_;
+    apply_move(problem_, move, dir, &twice_);
+    return model_.local(StateView(*state_, problem_, node, twice_), node) - e0;
+  });
+  if (sign == 0) return false;
 
-  const double p = options_.downhill_probability;
-  // Which direction is downhill; a tie picks either with probability 1/2.
-  auto choice_probability = [&](double chosen, double other) {
-    if (chosen < other) return p;
-    if (chosen > other) return 1.0 - p;
-    return 0.5;
-  };
-  const bool take_plus = [&] {
-    const double q_plus = choice_probability(d_plus, d_minus);
-    return rng_->uniform() < q_plus;
-  }();
-  const double sign = take_plus ? 1.0 : -1.0;
-  const double d = take_plus ? d_plus : d_minus;
-  const double q_forward = take_plus ? choice_probability(d_plus, d_minus)
-                                     : choice_probability(d_minus, d_plus);
-  if (!(d < INFINITY)) return false;  // infeasible or NaN: never accepted
-
-  // From the proposed state, the reverse proposal picks between the current state
-  // (energy -d relative to it) and one more step beyond (d_twice - d). Its probability
-  // is only needed when the acceptance test is not already decided by the bounds.
-  const double boltzmann = std::exp(-d / temperature);
-  const double u = rng_->uniform();
-  const double accept_low = std::min(1.0, (1.0 - p) / q_forward * boltzmann);
-  const double accept_high = std::min(1.0, p / q_forward * boltzmann);
-  bool accept;
-  if (u < accept_low) {
-    accept = true;
-  } else if (u >= accept_high) {
-    accept = false;
-  } else {
-    twice_ = take_plus ? plus_ : minus_;
-    apply_move(problem_, move, sign, &twice_);
-    const double d_twice = model_.local(StateView(*state_, problem_, node, twice_), node) - e0;
-    // Reverse choice: "back" has energy 0 - d, "beyond" has d_twice - d (relative to x').
-    const double q_reverse = choice_probability(-d, d_twice - d);
-    accept = u < std::min(1.0, q_reverse / q_forward * boltzmann);
-  }
-  if (!accept) return false;
-
-  const NodeValue& chosen = take_plus ? plus_ : minus_;
+  const NodeValue& chosen = sign > 0 ? plus_ : minus_;
   if (trace_) {
     const StateView after(*state_, problem_, node, chosen);
     for (int t = 0; t < kNumTerms; ++t)
@@ -105,9 +106,53 @@ bool Sampler::step(double temperature, double step_scale) {
   }
   store_node(chosen, problem_, node, state_);
   model_.commit(*state_, node);
+  const double d = sign > 0 ? d_plus : d_minus;
   energy_ += d;
   ++stats_.accepted;
   if (d > 0) ++stats_.uphill_accepted;
+  return true;
+}
+
+namespace {
+
+void scale_scene(const SceneState& from, double factor, SceneState* to) {
+  to->camera = from.camera;
+  to->layout = from.layout;
+  to->layout.center *= factor;
+  to->layout.size *= factor;
+  for (size_t i = 0; i < from.objects.size(); ++i) {
+    to->objects[i] = from.objects[i];
+    to->objects[i].center *= factor;
+    to->objects[i].size *= factor;
+  }
+  for (size_t j = 0; j < from.humans.size(); ++j) {
+    to->humans[j] = from.humans[j];
+    to->humans[j].pose.pelvis_in_world *= factor;
+    to->humans[j].pose.scale *= factor;
+    to->humans[j].update();
+  }
+}
+
+}  // namespace
+
+bool Sampler::global_step(double temperature, double step_scale) {
+  const double s = options_.steps.scene_scale_log * step_scale * (0.25 + std::abs(rng_->normal()));
+  scale_scene(*state_, std::exp(s), &scratch_plus_);
+  scale_scene(*state_, std::exp(-s), &scratch_minus_);
+  const double e0 = model_.total(StateView(*state_));
+  const double d_plus = model_.total(StateView(scratch_plus_)) - e0;
+  const double d_minus = model_.total(StateView(scratch_minus_)) - e0;
+  const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
+    scale_scene(*state_, std::exp(2.0 * dir * s), &scratch_twice_);
+    return model_.total(StateView(scratch_twice_)) - e0;
+  });
+  if (sign == 0) return false;
+  const SceneState& chosen = sign > 0 ? scratch_plus_ : scratch_minus_;
+  scale_scene(chosen, 1.0, state_);
+  for (NodeId n = 0; n < problem_.num_nodes(); ++n) model_.commit(*state_, n);
+  energy_ = e0 + (sign > 0 ? d_plus : d_minus);
+  if (trace_) trace_terms_ = model_.terms(StateView(*state_));
+  ++stats_.accepted;
   return true;
 }
 

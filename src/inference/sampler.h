@@ -49,6 +49,14 @@ class Sampler {
 
  private:
   bool step(double temperature, double step_scale);
+  // The global move: the whole scene scaled about the camera (the camera height and every
+  // depth at once, the one direction the 2D evidence cannot see). Scored in full.
+  bool global_step(double temperature, double step_scale);
+  // The Metropolis-Hastings decision for a two-direction proposal with energy changes
+  // d_plus, d_minus; `beyond(dir)` gives the change one more step along dir (computed
+  // only when needed). Returns +1 or -1 for the direction accepted, 0 for rejection.
+  template <typename Beyond>
+  int decide(double temperature, double d_plus, double d_minus, Beyond&& beyond);
 
   const Problem& problem_;
   EnergyModel& model_;
@@ -60,6 +68,7 @@ class Sampler {
   std::vector<TraceRow>* trace_ = nullptr;
   TermValues trace_terms_{};
   NodeValue plus_, minus_, twice_;
+  SceneState scratch_plus_, scratch_minus_, scratch_twice_;
 };
 
 }  // namespace holistic

@@ -1,0 +1,255 @@
+// Inference layer: moves are exactly reversible; support and interaction choices; the
+// four phases pull a perturbed scene back toward its truth; top-down sampling; the two
+// ablations; reproducibility; no allocation per proposal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "alloc_counter.h"
+#include "energy/model.h"
+#include "inference/convert.h"
+#include "inference/infer.h"
+#include "inference/moves.h"
+#include "inference/relations.h"
+#include "inference/sampler.h"
+#include "scene/io.h"
+#include "synth/builder.h"
+#include "term_check.h"
+
+namespace holistic {
+namespace {
+
+struct Errors {
+  double object_center_m = 0, joint_m = 0;
+};
+
+Errors errors(const Scene& est, const Scene& truth) {
+  Errors e;
+  int n = 0;
+  for (const SceneObject& t : truth.objects) {
+    const int i = est.find_object(t.id);
+    if (i < 0 || !t.box3d) continue;
+    e.object_center_m += (est.objects[i].box3d->center - t.box3d->center).norm();
+    ++n;
+  }
+  e.object_center_m /= std::max(n, 1);
+  int m = 0;
+  for (const SceneHuman& t : truth.humans) {
+    const int j = est.find_human(t.id);
+    const Joints3 a = est.humans[j].pose->joints_in_world(), b = t.pose->joints_in_world();
+    for (int k = 0; k < kNumJoints; ++k) e.joint_m += (a[k] - b[k]).norm();
+    m += kNumJoints;
+  }
+  e.joint_m /= std::max(m, 1);
+  return e;
+}
+
+TEST(Moves, EveryDynamicIsUndoneByItsReverse) {
+  Problem P;
+  SceneState S;
+  testing::random_problem(5, 2, 3, &P, &S);
+  InferOptions options;
+  options.camera_move_probability = 0.1;
+  options.layout_move_probability = 0.2;
+  Rng rng(5);
+  for (int k = 0; k < 3000; ++k) {
+    const Move m = draw_move(P, options, 1.0, rng);
+    NodeValue start, v;
+    load_node(S, P, m.node, &start);
+    v = start;
+    apply_move(P, m, +1.0, &v);
+    apply_move(P, m, -1.0, &v);
+    NodeValue twice = start, plus = start;
+    apply_move(P, m, +2.0, &twice);
+    apply_move(P, m, +1.0, &plus);
+    apply_move(P, m, +1.0, &plus);
+    if (m.node == kCameraNode) {
+      EXPECT_NEAR(v.camera.pitch_rad, start.camera.pitch_rad, 1e-12);
+      EXPECT_NEAR(v.camera.roll_rad, start.camera.roll_rad, 1e-12);
+    } else if (P.is_human_node(m.node)) {
+      for (int j = 0; j < kNumJoints; ++j) {
+        ASSERT_LT((v.human.joints[j] - start.human.joints[j]).norm(), 1e-9);
+        ASSERT_LT((twice.human.joints[j] - plus.human.joints[j]).norm(), 1e-9);
+      }
+    } else {
+      ASSERT_LT((v.box.center - start.box.center).norm(), 1e-9);
+      ASSERT_LT((v.box.size - start.box.size).norm(), 1e-9);
+      ASSERT_NEAR(v.box.yaw, start.box.yaw, 1e-12);
+      ASSERT_LT((twice.box.center - plus.box.center).norm(), 1e-9);
+    }
+  }
+}
+
+TEST(Relations, SupportChoosesTheDeskForTheLaptopAndTheFloorForChairs) {
+  const Scene truth = make_office_scene();
+  ConvertedScene c = to_problem(truth, CategoryTable::builtin());
+  c.problem.support.clear();
+  choose_support(c.state, InferOptions{}, CategoryTable::builtin(), &c.problem);
+  for (const SupportEdge& e : c.problem.support) {
+    if (!c.problem.is_object_node(e.child)) continue;
+    const std::string& id = truth.objects[c.problem.object_index(e.child)].id;
+    if (id == "laptop1") {
+      ASSERT_EQ(e.parent, ParentKind::kObject);
+      EXPECT_EQ(truth.objects[e.parent_object].id, "desk1");
+    } else {
+      EXPECT_EQ(e.parent, ParentKind::kFloor) << id;
+    }
+  }
+}
+
+TEST(Relations, Phase2BindsTheSitterToTheChairUnderItNotTheFartherOne) {
+  const Scene truth = make_office_scene();  // chair1 under h1, chair2 1.5 m away
+  PerturbOptions p;
+  p.seed = 3;
+  const Scene init = perturb_scene(truth, p);
+  ConvertedScene c = to_problem(init, CategoryTable::builtin());
+  const int matched = match_interactions(c.state, InferOptions{}, HoiPriors::builtin(),
+                                         CategoryTable::builtin(), 0, &c.problem);
+  EXPECT_GE(matched, 2);
+  bool sit_found = false;
+  for (const HoiEdge& e : c.problem.hoi) {
+    if (e.action != kSit) continue;
+    sit_found = true;
+    EXPECT_EQ(init.objects[e.object].id, "chair1");
+  }
+  EXPECT_TRUE(sit_found);
+}
+
+TEST(Infer, PullsAPerturbedOfficeSceneTowardItsTruth) {
+  const Scene truth = make_office_scene({.with_standing_person = true});
+  double before_obj = 0, after_obj = 0, before_joint = 0, after_joint = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    PerturbOptions p;
+    p.seed = seed;
+    const Scene init = perturb_scene(truth, p);
+    InferOptions o;
+    o.seed = seed;
+    const InferResult r = infer(init, o);
+    const Errors b = errors(init, truth), a = errors(r.scene, truth);
+    before_obj += b.object_center_m;
+    after_obj += a.object_center_m;
+    before_joint += b.joint_m;
+    after_joint += a.joint_m;
+    EXPECT_LT(r.report.total_after, r.report.total_before);
+  }
+  std::cout << "object centre error " << before_obj / 4 << " -> " << after_obj / 4
+            << " m, joint error " << before_joint / 4 << " -> " << after_joint / 4 << " m\n";
+  // Measured 0.196 -> 0.044 m and 0.140 -> 0.028 m (seeds 1-4): errors shrink by
+  // well over half.
+  EXPECT_LT(after_obj, 0.5 * before_obj);
+  EXPECT_LT(after_joint, 0.5 * before_joint);
+}
+
+TEST(Infer, Phase4CreatesAChairUnderASitterWhenNoneWasDetected) {
+  Scene truth = make_office_scene({.with_second_chair = false});
+  // The detector missed the chair.
+  const YawBox chair = *truth.objects[truth.find_object("chair1")].box3d;
+  truth.objects.erase(truth.objects.begin() + truth.find_object("chair1"));
+  truth.support.clear();
+  truth.hoi.clear();
+  const Scene init = perturb_scene(truth, {});
+  const InferResult r = infer(init, InferOptions{});
+  int created = 0;
+  for (const SceneObject& o : r.scene.objects) {
+    if (o.source != "top_down") continue;
+    ++created;
+    if (o.label != "chair") continue;
+    EXPECT_LT((o.box3d->center - chair.center).head<2>().norm(), 0.35);
+    EXPECT_NEAR(o.box3d->bottom_z(), chair.bottom_z(), 0.15);
+    bool sits_on_it = false;
+    for (const HoiRelation& h : r.scene.hoi) sits_on_it = sits_on_it || (h.action == "sit" && h.object == o.id);
+    EXPECT_TRUE(sits_on_it);
+  }
+  EXPECT_EQ(created, 1);
+  // Without interactions nothing is sampled top-down.
+  InferOptions no_hoi;
+  no_hoi.use_hoi = false;
+  for (const SceneObject& o : infer(init, no_hoi).scene.objects) EXPECT_NE(o.source, "top_down");
+}
+
+TEST(Infer, AblationsSwitchTheirTermsOff) {
+  const Scene init = perturb_scene(make_office_scene(), {});
+  InferOptions no_hoi;
+  no_hoi.use_hoi = false;
+  const InferResult a = infer(init, no_hoi);
+  EXPECT_TRUE(a.scene.hoi.empty());
+  EXPECT_EQ(a.report.terms_after[kHoi], 0.0);
+
+  InferOptions no_phys;
+  no_phys.use_physics = false;
+  const InferResult b = infer(init, no_phys);
+  const EnergyWeights& w = no_phys.weights;
+  double expected = 0;
+  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior}) expected += w[t] * b.report.terms_after[t];
+  EXPECT_NEAR(b.report.total_after, expected, 1e-9);
+  // The full model pays physics the ablation ignores.
+  const InferResult full = infer(init, InferOptions{});
+  EXPECT_LT(full.report.terms_after[kSupport] + full.report.terms_after[kCollision],
+            b.report.terms_after[kSupport] + b.report.terms_after[kCollision]);
+}
+
+TEST(Infer, SameSeedGivesByteIdenticalOutput) {
+  const Scene init = perturb_scene(make_office_scene({.with_standing_person = true}), {});
+  InferOptions o;
+  o.seed = 42;
+  const std::string a = scene_to_json(infer(init, o).scene).dump(2);
+  const std::string b = scene_to_json(infer(init, o).scene).dump(2);
+  EXPECT_EQ(a, b);
+  o.seed = 43;
+  EXPECT_NE(scene_to_json(infer(init, o).scene).dump(2), a);
+}
+
+TEST(Infer, SceneWithoutA3DStateIsRejectedWithItsPath) {
+  Scene s = make_office_scene();
+  s.objects[1].box3d.reset();
+  try {
+    infer(s, InferOptions{});
+    FAIL() << "expected SceneNotReady";
+  } catch (const SceneNotReady& e) {
+    EXPECT_NE(std::string(e.what()).find("/objects/1/box3d"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sampler, ProposalsAllocateNothing) {
+  const Scene init = perturb_scene(make_random_scene(20, 2, 4), {});
+  ConvertedScene c = to_problem(init, CategoryTable::builtin());
+  InferOptions o;
+  choose_support(c.state, o, CategoryTable::builtin(), &c.problem);
+  EnergyModel model(o.weights);
+  model.bind(c.problem, c.state);
+  Rng rng(1);
+  Sampler sampler(c.problem, model, &c.state, o, &rng);
+  const long before = g_allocs.load();
+  sampler.run(o.phase1, 0, 5000, 1);
+  EXPECT_EQ(g_allocs.load(), before);
+  EXPECT_GT(sampler.stats().accepted, 0);
+  // Its running energy matches a full recompute.
+  const double running = sampler.energy();
+  EXPECT_NEAR(running, model.total(StateView(c.state)), 1e-6 * std::max(1.0, std::abs(running)));
+}
+
+TEST(Options, ValidateAndConfigFiles) {
+  InferOptions o;
+  std::string why;
+  EXPECT_TRUE(o.validate(&why)) << why;
+  o.downhill_probability = 0.4;
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_NE(why.find("downhill_probability"), std::string::npos);
+  o = InferOptions{};
+  o.phase1.t_end = 5.0;
+  EXPECT_FALSE(o.validate(&why));
+  o = InferOptions{};
+  o.update_from_json(nlohmann::json::parse(R"({"seed": 9, "weights": {"hoi": 2.5}, "phase3": {"iterations": 10}})"));
+  EXPECT_EQ(o.seed, 9u);
+  EXPECT_EQ(o.weights.hoi, 2.5);
+  EXPECT_EQ(o.phase3.iterations, 10);
+  EXPECT_THROW(o.update_from_json(nlohmann::json::parse(R"({"wieghts": {"hoi": 1}})")), std::runtime_error);
+  EXPECT_THROW(o.update_from_json(nlohmann::json::parse(R"({"weights": {"hoi": "x"}})")), std::runtime_error);
+  // Round trip.
+  InferOptions back;
+  back.update_from_json(o.to_json());
+  EXPECT_EQ(back.to_json(), o.to_json());
+}
+
+}  // namespace
+}  // namespace holistic
