@@ -269,3 +269,28 @@ TEST(EnergyWeights, ValidateRejectsNegativeAndNaN) {
 
 }  // namespace
 }  // namespace holistic
+
+namespace holistic {
+namespace {
+
+TEST(Object2dTerm, RectShortcutEqualsTheHullsBoundingRectangle) {
+  Rng rng(21);
+  Camera cam;
+  cam.K << 500, 0, 320, 0, 500, 240, 0, 0, 1;
+  cam.cam_from_world = cam_from_world_from_pitch_roll(-0.3, 0.05);
+  int straddling = 0;
+  for (int k = 0; k < 3000; ++k) {
+    YawBox b{Vec3(rng.uniform(-3, 3), rng.uniform(-1, 6), rng.uniform(-1.5, 1)),
+             Vec3(rng.uniform(0.05, 2), rng.uniform(0.05, 2), rng.uniform(0.05, 2)), rng.uniform(-3, 3)};
+    const Rect2 det{rng.uniform(0, 300), rng.uniform(0, 200), rng.uniform(320, 640), rng.uniform(240, 480)};
+    ConvexPolygon hull;
+    projected_hull(b, cam, &hull);
+    const double expected = hull.empty() ? 0.0 : rect_iou(bounding_rect(hull), det);
+    ASSERT_NEAR(projected_iou(b, cam, det, Object2dShape::kRect), expected, 1e-9) << k;
+    for (const Vec3& c : b.corners()) straddling += (cam.to_cam(c).z() < Camera::kNearM) ? 1 : 0;
+  }
+  EXPECT_GT(straddling, 100);  // the clipped path was exercised too
+}
+
+}  // namespace
+}  // namespace holistic

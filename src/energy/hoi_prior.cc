@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include <Eigen/Dense>
+
+#include "geometry/trig.h"
 #include <nlohmann/json.hpp>
 
 namespace holistic {
@@ -15,11 +17,13 @@ extern const char* const hoi_priors_json;
 namespace {
 
 Vec3 to_person(const Vec3& d_world, double yaw) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  double s, c;
+  cached_sincos(yaw, &s, &c);
   return Vec3(c * d_world.x() + s * d_world.y(), -s * d_world.x() + c * d_world.y(), d_world.z());
 }
 Vec3 to_world(const Vec3& d_person, double yaw) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  double s, c;
+  cached_sincos(yaw, &s, &c);
   return Vec3(c * d_person.x() - s * d_person.y(), s * d_person.x() + c * d_person.y(), d_person.z());
 }
 

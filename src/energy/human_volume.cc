@@ -8,8 +8,8 @@ namespace {
 
 // Bounding box, in the person's frame scaled to metres, of the listed joints grown by
 // (rx, ry) sideways and by (down, up) vertically; then placed in the world.
-YawBox part_box(const HumanPose& pose, std::initializer_list<int> joints, double rx, double ry,
-                double down, double up) {
+YawBox part_box(const HumanPose& pose, double cy, double sy, std::initializer_list<int> joints,
+                double rx, double ry, double down, double up) {
   Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
   for (int j : joints) {
     const Vec3 p = pose.scale * pose.joint_local[j];
@@ -19,7 +19,6 @@ YawBox part_box(const HumanPose& pose, std::initializer_list<int> joints, double
   lo -= Vec3(rx, ry, down);
   hi += Vec3(rx, ry, up);
   const Vec3 c = 0.5 * (lo + hi);
-  const double cy = std::cos(pose.yaw), sy = std::sin(pose.yaw);
   YawBox box;
   box.center = pose.pelvis_in_world + Vec3(cy * c.x() - sy * c.y(), sy * c.x() + cy * c.y(), c.z());
   box.size = hi - lo;
@@ -33,20 +32,22 @@ void HumanGeometry::update() {
   joints = pose.joints_in_world();
   const double s = pose.scale;
   const double rt = kTorsoRadiusM * s, rl = kLimbRadiusM * s;
-  parts[0] = part_box(pose, {kPelvis, kRightHip, kLeftHip, kSpine, kThorax, kNeck, kHeadTop,
+  const double cy = std::cos(pose.yaw), sy = std::sin(pose.yaw);
+  parts[0] = part_box(pose, cy, sy, {kPelvis, kRightHip, kLeftHip, kSpine, kThorax, kNeck, kHeadTop,
                              kLeftShoulder, kRightShoulder},
                       rt, 0.05 * s, kSeatDropM * s, 0.0);
-  parts[1] = part_box(pose, {kRightHip, kRightKnee}, rl, rl, rl, rl);
-  parts[2] = part_box(pose, {kLeftHip, kLeftKnee}, rl, rl, rl, rl);
-  parts[3] = part_box(pose, {kRightKnee, kRightAnkle}, rl, rl, kAnkleHeightM * s, rl);
-  parts[4] = part_box(pose, {kLeftKnee, kLeftAnkle}, rl, rl, kAnkleHeightM * s, rl);
+  parts[1] = part_box(pose, cy, sy, {kRightHip, kRightKnee}, rl, rl, rl, rl);
+  parts[2] = part_box(pose, cy, sy, {kLeftHip, kLeftKnee}, rl, rl, rl, rl);
+  parts[3] = part_box(pose, cy, sy, {kRightKnee, kRightAnkle}, rl, rl, kAnkleHeightM * s, rl);
+  parts[4] = part_box(pose, cy, sy, {kLeftKnee, kLeftAnkle}, rl, rl, kAnkleHeightM * s, rl);
 
   bound_center = Vec3(pose.pelvis_in_world.x(), pose.pelvis_in_world.y(), 0.0);
   bound_radius = 0.0;
   bottom_z = 1e9;
   top_z = -1e9;
   for (const YawBox& b : parts) {
-    const double d = std::hypot(b.center.x() - bound_center.x(), b.center.y() - bound_center.y());
+    const double dx = b.center.x() - bound_center.x(), dy = b.center.y() - bound_center.y();
+    const double d = std::sqrt(dx * dx + dy * dy);
     bound_radius = std::max(bound_radius, d + b.footprint_radius());
     bottom_z = std::min(bottom_z, b.bottom_z());
     top_z = std::max(top_z, b.top_z());

@@ -1,5 +1,7 @@
 #include "geometry/box.h"
 
+#include "geometry/trig.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,10 +22,14 @@ inline double z_overlap(const YawBox& a, const YawBox& b) {
 
 }  // namespace
 
-double YawBox::footprint_radius() const { return 0.5 * std::hypot(size.x(), size.y()); }
+// sqrt, not hypot: sizes are far from overflow and hypot is several times slower.
+double YawBox::footprint_radius() const {
+  return 0.5 * std::sqrt(size.x() * size.x() + size.y() * size.y());
+}
 
 std::array<Vec3, 8> YawBox::corners() const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  double c, s;
+  cached_sincos(yaw, &s, &c);
   const double hx = 0.5 * size.x(), hy = 0.5 * size.y();
   const double lx[4] = {-hx, hx, hx, -hx};
   const double ly[4] = {-hy, -hy, hy, hy};
@@ -38,7 +44,8 @@ std::array<Vec3, 8> YawBox::corners() const {
 }
 
 ConvexPolygon YawBox::footprint() const {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  double c, s;
+  cached_sincos(yaw, &s, &c);
   const double hx = 0.5 * size.x(), hy = 0.5 * size.y();
   const double lx[4] = {-hx, hx, hx, -hx};
   const double ly[4] = {-hy, -hy, hy, hy};
@@ -53,7 +60,8 @@ bool YawBox::contains(const Vec3& point_in_world) const {
   // Absorbs rounding so that the box's own corners count as inside.
   constexpr double kTol = 1e-9;
   const Vec3 d = point_in_world - center;
-  const double c = std::cos(yaw), s = std::sin(yaw);
+  double c, s;
+  cached_sincos(yaw, &s, &c);
   const double lx = c * d.x() + s * d.y();
   const double ly = -s * d.x() + c * d.y();
   return std::abs(lx) <= 0.5 * size.x() + kTol && std::abs(ly) <= 0.5 * size.y() + kTol &&
@@ -67,10 +75,12 @@ double footprint_intersection_area(const YawBox& a, const YawBox& b) {
   if (dx * dx + dy * dy >= r * r) return 0.0;
 
   const double rel = b.yaw - a.yaw;
-  const double sr = std::sin(rel), cr = std::cos(rel);
+  double sr, cr;
+  cached_sincos(rel, &sr, &cr);
   const bool parallel = std::abs(sr) <= kAlignedEps;
   if (parallel || std::abs(cr) <= kAlignedEps) {
-    const double ca = std::cos(a.yaw), sa = std::sin(a.yaw);
+    double sa, ca;
+    cached_sincos(a.yaw, &sa, &ca);
     const double lx = ca * dx + sa * dy;  // b's centre in a's frame
     const double ly = -sa * dx + ca * dy;
     const double bx = 0.5 * (parallel ? b.size.x() : b.size.y());
@@ -89,6 +99,20 @@ double intersection_volume(const YawBox& a, const YawBox& b) {
 }
 
 double volume_outside(const YawBox& box, const YawBox& container) {
+  // Most boxes lie wholly inside the room: say so from the corners, without clipping.
+  if (box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z()) {
+    double c, s;
+  cached_sincos(container.yaw, &s, &c);
+    const double hx = 0.5 * container.size.x(), hy = 0.5 * container.size.y();
+    const ConvexPolygon fp = box.footprint();
+    bool inside = true;
+    for (int k = 0; k < fp.n && inside; ++k) {
+      const double dx = fp.v[k].x() - container.center.x(), dy = fp.v[k].y() - container.center.y();
+      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+      inside = std::abs(lx) <= hx && std::abs(ly) <= hy;
+    }
+    if (inside) return 0.0;
+  }
   return std::max(0.0, box.volume() - intersection_volume(box, container));
 }
 

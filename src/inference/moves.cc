@@ -1,5 +1,6 @@
 #include "inference/moves.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace holistic {
@@ -12,16 +13,22 @@ Vec3 along_ray(const Vec3& p) {
 
 }  // namespace
 
+double crowd_factor(const Problem& problem) {
+  return std::min(1.0, 10.0 / std::max(1, problem.num_objects() + problem.num_humans()));
+}
+
 Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng& rng) {
   Move m;
   const int entities = static_cast<int>(problem.movable.size());
   const double u = rng.uniform();
   const StepSizes& s = o.steps;
-  if (u < o.camera_move_probability) {
+  const double crowd = crowd_factor(problem);
+  const double p_camera = o.camera_move_probability * crowd;
+  if (u < p_camera) {
     m.node = kCameraNode;
     m.dynamic = rng.uniform() < 0.5 ? Dynamic::kPitch : Dynamic::kRoll;
     m.step = s.camera_rad;
-  } else if (u < o.camera_move_probability + o.layout_move_probability || entities == 0) {
+  } else if (u < p_camera + o.layout_move_probability * crowd || entities == 0) {
     m.node = kLayoutNode;
     if (rng.uniform() < 0.7) {
       m.dynamic = Dynamic::kWall;

@@ -28,6 +28,12 @@ struct Move {
   double step = 0.0;  // metres, radians or log-scale
 };
 
+// Moves of the camera (every 2D term), the layout (every floor edge and room collision)
+// and of the whole scene (every term) cost time in
+// proportion to the scene; their probabilities are scaled by this factor,
+// min(1, 10 / (objects + humans)), so the mean cost of a proposal stays nearly flat.
+double crowd_factor(const Problem& problem);
+
 // Draws a node (the camera, the layout or one of problem.movable) and a dynamic for it,
 // with a step scaled by `step_scale` in (0, 1].
 Move draw_move(const Problem& problem, const InferOptions& options, double step_scale, Rng& rng);

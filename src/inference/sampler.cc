@@ -77,7 +77,8 @@ int Sampler::decide(double temperature, double d_plus, double d_minus, Beyond&& 
 
 bool Sampler::step(double temperature, double step_scale) {
   ++stats_.proposals;
-  if (options_.scene_scale_probability > 0 && rng_->uniform() < options_.scene_scale_probability)
+  if (options_.scene_scale_probability > 0 &&
+      rng_->uniform() < options_.scene_scale_probability * crowd_factor(problem_))
     return global_step(temperature, step_scale);
   const Move move = draw_move(problem_, options_, step_scale, *rng_);
   const NodeId node = move.node;

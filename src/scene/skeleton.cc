@@ -59,8 +59,13 @@ Vec3 HumanPose::joint_in_world(int j) const {
 }
 
 Joints3 HumanPose::joints_in_world() const {
+  // One sincos for all joints: this runs on every proposal that moves a person.
+  const double c = std::cos(yaw) * scale, s = std::sin(yaw) * scale;
   Joints3 out;
-  for (int j = 0; j < kNumJoints; ++j) out[j] = joint_in_world(j);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const Vec3& l = joint_local[j];
+    out[j] = pelvis_in_world + Vec3(c * l.x() - s * l.y(), s * l.x() + c * l.y(), scale * l.z());
+  }
   return out;
 }
 
