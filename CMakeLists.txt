@@ -18,6 +18,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 include(cmake/EmbedData.cmake)
+include(cmake/Layer.cmake)
 
 # One library per layer; a layer links only the layers below it.
 foreach(layer src/geometry src/scene src/energy src/inference src/init src/learn

@@ -116,6 +116,10 @@ int run_infer(const InferArgs& a) {
 
 }  // namespace
 
+Runner register_infer(CLI::App& app);
+HOLISTIC_COMMAND("infer", "Optimise a scene's 3D parse graph by four-phase MCMC joint inference",
+                 register_infer, 20);
+
 Runner register_infer(CLI::App& app) {
   auto a = std::make_shared<InferArgs>();
   app.add_option("input", a->input, "Scene document with 2D observations and a rough 3D state")

@@ -5,6 +5,10 @@
 
 namespace holistic::cli {
 
+Runner register_validate(CLI::App& app);
+HOLISTIC_COMMAND("validate", "Check a scene document against the format and report what it holds",
+                 register_validate, 90);
+
 Runner register_validate(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   app.add_option("scene", *path, "Scene document (JSON) to check")->required();

@@ -1,4 +1,5 @@
 // `holistic`: a thin dispatcher from subcommand to its runner (commands.h).
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <string>
@@ -8,6 +9,13 @@
 #ifndef HOLISTIC_VERSION
 #define HOLISTIC_VERSION "0.0.0"
 #endif
+
+namespace holistic::cli {
+std::vector<Command>& commands() {
+  static std::vector<Command> all;
+  return all;
+}
+}  // namespace holistic::cli
 
 int main(int argc, char** argv) {
   using namespace holistic::cli;
@@ -21,14 +29,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer("Exit codes: 0 success, 1 internal failure, 2 bad input or usage.\n"
              "Run `holistic <command> --help` for a command's options.");
+  std::vector<Command> sorted = commands();
+  std::sort(sorted.begin(), sorted.end(), [](const Command& a, const Command& b) { return a.order < b.order; });
   std::map<CLI::App*, Runner> runners;
-  auto add = [&](const char* name, const char* about, Runner (*reg)(CLI::App&)) {
-    CLI::App* sub = app.add_subcommand(name, about);
-    runners[sub] = reg(*sub);
-  };
-  add("infer", "Optimise a scene's 3D parse graph by four-phase MCMC joint inference", register_infer);
-  add("validate", "Check a scene document against the format and report what it holds",
-      register_validate);
+  for (const Command& c : sorted) {
+    CLI::App* sub = app.add_subcommand(c.name, c.about);
+    runners[sub] = c.registrar(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,13 +43,12 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   for (auto& [sub, run] : runners) {
-    if (sub->parsed()) {
-      try {
-        return run();
-      } catch (const std::exception& e) {
-        std::cerr << "holistic: internal error: " << e.what() << "\n";
-        return kExitInternal;
-      }
+    if (!sub->parsed()) continue;
+    try {
+      return run();
+    } catch (const std::exception& e) {
+      std::cerr << "holistic " << sub->get_name() << ": internal error: " << e.what() << "\n";
+      return kExitInternal;
     }
   }
   return kExitBadInput;

@@ -1,2 +1,3 @@
-add_library(holistic_synth pose_library.cc builder.cc)
+file(GLOB synth_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(holistic_synth ${synth_sources})
 target_link_libraries(holistic_synth PUBLIC holistic_inference)

@@ -1,0 +1,1 @@
+holistic_layer(eval holistic_inference)

@@ -1,0 +1,1 @@
+holistic_layer(init holistic_inference)

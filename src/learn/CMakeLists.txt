@@ -1,0 +1,1 @@
+holistic_layer(learn holistic_init)

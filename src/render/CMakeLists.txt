@@ -1,0 +1,1 @@
+holistic_layer(render holistic_inference)
