@@ -6,7 +6,7 @@
 #include "energy/hoi_prior.h"
 #include "inference/rng.h"
 #include "scene/categories.h"
-#include "synth/pose_library.h"
+#include "init/pose_library.h"
 
 namespace holistic {
 namespace {

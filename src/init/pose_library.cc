@@ -1,4 +1,4 @@
-#include "synth/pose_library.h"
+#include "init/pose_library.h"
 
 namespace holistic {
 
