@@ -41,3 +41,12 @@ holistic_test(learn holistic_synth)
 holistic_test(eval holistic_synth)
 holistic_test(render holistic_synth)
 holistic_test(synth holistic_eval)
+
+# The tool itself, run as a process.
+if(TARGET holistic)
+  add_executable(apps_test apps_test.cc)
+  target_link_libraries(apps_test PRIVATE holistic_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(apps_test PRIVATE HOLISTIC_BIN="$<TARGET_FILE:holistic>")
+  add_dependencies(apps_test holistic)
+  gtest_discover_tests(apps_test DISCOVERY_TIMEOUT 60)
+endif()

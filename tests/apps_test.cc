@@ -1,0 +1,115 @@
+// The holistic tool end to end: help, exit codes, messages naming file and JSON path,
+// atomic output, determinism across runs.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "shared_data.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(HOLISTIC_BIN) + " " + args + " 2>&1";
+  Result r{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string demo() { return (holistic::testing::source_dir() / "examples/demo/scene.json").string(); }
+
+fs::path temp_dir() {
+  fs::path d = fs::temp_directory_path() / ("holistic_apps_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Cli, HelpAndVersion) {
+  const Result h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("infer"), std::string::npos);
+  EXPECT_NE(h.out.find("Exit codes"), std::string::npos);
+  const Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("holistic 0."), std::string::npos);
+  const Result ih = run("infer --help");
+  EXPECT_EQ(ih.code, 0);
+  EXPECT_NE(ih.out.find("--no-physics"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("infer " + demo()).code, 2);  // -o missing
+}
+
+TEST(Cli, BadInputNamesFileAndPathAndWritesNothing) {
+  const fs::path dir = temp_dir();
+  const fs::path bad = dir / "bad.json";
+  nlohmann::json doc = nlohmann::json::parse(slurp(demo()));
+  doc["objects"][0]["bbox2d"] = {1, 2, 3};  // one number short
+  std::ofstream(bad) << doc.dump();
+  const fs::path out = dir / "out.json";
+  const Result r = run("infer " + bad.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/objects/0/bbox2d"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // A missing file and a config with an unknown key also exit 2, naming the file.
+  const Result missing = run("validate " + (dir / "nope.json").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("nope.json"), std::string::npos);
+  const fs::path cfg = dir / "cfg.json";
+  std::ofstream(cfg) << R"({"weigths": {"hoi": 1}})";
+  const Result c = run("infer " + demo() + " -o " + out.string() + " --config " + cfg.string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.out.find("cfg.json"), std::string::npos) << c.out;
+  EXPECT_FALSE(fs::exists(out));
+  // An output folder that does not exist: exit 2, nothing written.
+  const Result nowhere = run("infer " + demo() + " -o " + (dir / "no/such/dir/out.json").string());
+  EXPECT_EQ(nowhere.code, 2) << nowhere.out;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, InferIsDeterministicAndItsOutputValidates) {
+  const fs::path dir = temp_dir();
+  const fs::path a = dir / "a.json", b = dir / "b.json", trace = dir / "t.csv";
+  ASSERT_EQ(run("infer " + demo() + " -o " + a.string() + " --seed 5 --trace " + trace.string()).code, 0);
+  ASSERT_EQ(run("infer " + demo() + " -o " + b.string() + " --seed 5 -q").code, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+  EXPECT_EQ(run("validate " + a.string()).code, 0);
+  const std::string t = slurp(trace);
+  EXPECT_EQ(t.rfind("phase,iteration,temperature,total,support", 0), 0u);
+  EXPECT_GT(std::count(t.begin(), t.end(), '\n'), 100);
+  const std::string doc = slurp(a);
+  for (const char* key : {"\"box3d\"", "\"joints3d\"", "\"cam_from_world\"", "\"support\"", "\"hoi\"", "\"energy\""})
+    EXPECT_NE(doc.find(key), std::string::npos) << key;
+  fs::remove_all(dir);
+}
+
+}  // namespace
