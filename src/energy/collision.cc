@@ -119,8 +119,18 @@ double CollisionTerm::pair_volume(const StateView& view, int a, int b) const {
 double CollisionTerm::outside_volume(const StateView& view, int e) const {
   const int no = problem_->num_objects();
   if (e < no) return volume_outside(view.object(e), view.layout());
+  const HumanGeometry& h = view.human(e - no);
+  const YawBox& room = view.layout();
+  // The whole body well inside the room (the usual case): no part can be outside.
+  if (h.bottom_z >= room.bottom_z() && h.top_z <= room.top_z()) {
+    const double c = std::cos(room.yaw), s = std::sin(room.yaw);
+    const double dx = h.bound_center.x() - room.center.x(), dy = h.bound_center.y() - room.center.y();
+    if (std::abs(c * dx + s * dy) + h.bound_radius <= 0.5 * room.size.x() &&
+        std::abs(-s * dx + c * dy) + h.bound_radius <= 0.5 * room.size.y())
+      return 0.0;
+  }
   double v = 0.0;
-  for (const YawBox& p : view.human(e - no).parts) v += volume_outside(p, view.layout());
+  for (const YawBox& p : h.parts) v += volume_outside(p, room);
   return v;
 }
 

@@ -3,27 +3,40 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 
 double projected_iou(const YawBox& box, const Camera& camera, const Rect2& detection,
                      Object2dShape shape) {
-  if (shape == Object2dShape::kRect) {
+  const Mat3& K = camera.K;
+  const bool upper_triangular = K(1, 0) == 0 && K(2, 0) == 0 && K(2, 1) == 0 && K(2, 2) == 1;
+  if (shape == Object2dShape::kRect && upper_triangular) {
     // The hull's bounding rectangle is the corners' bounding rectangle when all corners
     // are in front of the near plane (the usual case): no clipping, no hull.
-    const std::array<Vec3, 8> corners = box.corners();
+    // Corners in the camera frame as centre +- three half-axes: three rotations, not eight.
+    double s, c;
+    cached_sincos(box.yaw, &s, &c);
+    const Mat3& R = camera.cam_from_world;
+    const Vec3 centre = R * box.center;
+    const Vec3 ax = R * Vec3(0.5 * box.size.x() * c, 0.5 * box.size.x() * s, 0.0);
+    const Vec3 ay = R * Vec3(-0.5 * box.size.y() * s, 0.5 * box.size.y() * c, 0.0);
+    const Vec3 az = R.col(2) * (0.5 * box.size.z());
     Rect2 r{INFINITY, INFINITY, -INFINITY, -INFINITY};
     bool in_front = true;
-    for (const Vec3& c : corners) {
-      const Vec3 x = camera.cam_from_world * c;
+    for (int k = 0; k < 8 && in_front; ++k) {
+      const Vec3 x = centre + ((k & 1) ? ax : -ax) + ((k & 2) ? ay : -ay) + ((k & 4) ? az : -az);
       if (!(x.z() >= Camera::kNearM)) {
         in_front = false;
         break;
       }
-      const Vec2 uv = camera.project_cam(x);
-      r.x1 = std::min(r.x1, uv.x());
-      r.y1 = std::min(r.y1, uv.y());
-      r.x2 = std::max(r.x2, uv.x());
-      r.y2 = std::max(r.y2, uv.y());
+      const double inv_z = 1.0 / x.z();
+      const double u = (K(0, 0) * x.x() + K(0, 1) * x.y()) * inv_z + K(0, 2);
+      const double v = K(1, 1) * x.y() * inv_z + K(1, 2);
+      r.x1 = std::min(r.x1, u);
+      r.y1 = std::min(r.y1, v);
+      r.x2 = std::max(r.x2, u);
+      r.y2 = std::max(r.y2, v);
     }
     if (in_front) return rect_iou(r, detection);
   }

@@ -98,27 +98,36 @@ double intersection_volume(const YawBox& a, const YawBox& b) {
   return dz * footprint_intersection_area(a, b);
 }
 
-double volume_outside(const YawBox& box, const YawBox& container) {
-  // Most boxes lie wholly inside the room: say so from the corners, without clipping.
-  if (box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z()) {
-    double c, s;
-  cached_sincos(container.yaw, &s, &c);
-    const double hx = 0.5 * container.size.x(), hy = 0.5 * container.size.y();
-    const ConvexPolygon fp = box.footprint();
-    bool inside = true;
-    for (int k = 0; k < fp.n && inside; ++k) {
-      const double dx = fp.v[k].x() - container.center.x(), dy = fp.v[k].y() - container.center.y();
-      const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-      inside = std::abs(lx) <= hx && std::abs(ly) <= hy;
-    }
-    if (inside) return 0.0;
+namespace {
+
+// Whether the footprint of `inner` lies within that of `outer` (corners tested in the
+// outer box's frame): the common case of a box in a room or a laptop on a desk, decided
+// without clipping.
+bool footprint_within(const YawBox& inner, const YawBox& outer) {
+  double c, s;
+  cached_sincos(outer.yaw, &s, &c);
+  const double hx = 0.5 * outer.size.x(), hy = 0.5 * outer.size.y();
+  const ConvexPolygon fp = inner.footprint();
+  for (int k = 0; k < fp.n; ++k) {
+    const double dx = fp.v[k].x() - outer.center.x(), dy = fp.v[k].y() - outer.center.y();
+    if (std::abs(c * dx + s * dy) > hx || std::abs(-s * dx + c * dy) > hy) return false;
   }
+  return true;
+}
+
+}  // namespace
+
+double volume_outside(const YawBox& box, const YawBox& container) {
+  if (box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z() &&
+      footprint_within(box, container))
+    return 0.0;
   return std::max(0.0, box.volume() - intersection_volume(box, container));
 }
 
 double xy_overlap_ratio(const YawBox& child, const YawBox& parent) {
   const double child_area = child.size.x() * child.size.y();
   if (!(child_area > 0.0)) return 0.0;
+  if (footprint_within(child, parent)) return 1.0;
   return std::clamp(footprint_intersection_area(child, parent) / child_area, 0.0, 1.0);
 }
 
