@@ -729,7 +729,10 @@ TEST(SceneFiles, ReadAndWrite) {
   write_scene_file(path, s);  // overwriting is fine, and gives the same bytes
   EXPECT_EQ(dir.files(), std::vector<std::string>{"scene.json"});
   const std::string text = slurp(path);
-  EXPECT_EQ(text, scene_to_json(s).dump(2) + "\n");
+  EXPECT_EQ(text, scene_to_text(s));
+  // The readable layout is the same document as dump(2), numbers on fewer lines.
+  EXPECT_EQ(nlohmann::json::parse(text), scene_to_json(s));
+  EXPECT_NE(text.find("\"center\": [-0.8, 2.6, -0.9]"), std::string::npos);
   EXPECT_TRUE(json_near(scene_to_json(read_scene_file(path)), complete_doc()));
 }
 

@@ -49,6 +49,8 @@ nlohmann::json scene_to_json(const Scene& scene);
 // On failure nothing is left at `path` (or the old file is untouched); throws
 // std::runtime_error naming the path.
 void write_text_atomic(const std::string& path, const std::string& text);
+// The document as text: two-space indentation with arrays of numbers on one line.
+std::string scene_to_text(const Scene& scene);
 void write_scene_file(const std::string& path, const Scene& scene);
 
 }  // namespace holistic

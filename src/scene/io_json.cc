@@ -282,12 +282,66 @@ void write_text_atomic(const std::string& path, const std::string& text) {
   if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
 }
 
+namespace {
+
+bool is_flat_array(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() > 32) return false;
+  for (const auto& e : j)
+    if (e.is_structured()) return false;
+  return true;
+}
+
+// Arrays of numbers (a point, a box, a matrix row) on one line; everything else
+// indented as dump(2) would, keys in dump's order.
+void dump_readable(const nlohmann::json& j, int indent, std::string* out) {
+  const auto scalar = [](const nlohmann::json& v) {
+    return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  };
+  const std::string pad(indent + 2, ' '), close_pad(indent, ' ');
+  if (j.is_object()) {
+    if (j.empty()) {
+      *out += "{}";
+      return;
+    }
+    *out += "{\n";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) *out += ",\n";
+      first = false;
+      *out += pad + nlohmann::json(it.key()).dump() + ": ";
+      dump_readable(it.value(), indent + 2, out);
+    }
+    *out += "\n" + close_pad + "}";
+  } else if (j.is_array()) {
+    if (is_flat_array(j)) {
+      *out += "[";
+      for (size_t k = 0; k < j.size(); ++k) *out += (k ? ", " : "") + scalar(j[k]);
+      *out += "]";
+      return;
+    }
+    *out += "[";
+    for (size_t k = 0; k < j.size(); ++k) {
+      *out += (k ? ",\n" : "\n") + pad;
+      dump_readable(j[k], indent + 2, out);
+    }
+    *out += j.empty() ? "]" : "\n" + close_pad + "]";
+  } else {
+    *out += scalar(j);
+  }
+}
+
+}  // namespace
+
+std::string scene_to_text(const Scene& scene) {
+  std::string text;
+  dump_readable(scene_to_json(scene), 0, &text);
+  return text + "\n";
+}
+
 void write_scene_file(const std::string& path, const Scene& scene) {
   // Serialise fully before touching the file system, so a scene that cannot be written
   // (a non-finite number) leaves nothing behind.
-  const std::string text =
-      scene_to_json(scene).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  write_text_atomic(path, text + "\n");
+  write_text_atomic(path, scene_to_text(scene));
 }
 
 }  // namespace holistic
