@@ -13,6 +13,14 @@
 #include "geometry/polygon.h"
 #include "geometry/types.h"
 #include "alloc_counter.h"
+#include "shared_data.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace holistic {
 namespace {
@@ -554,6 +562,73 @@ TEST(Performance, NoHeapAllocationInHotRoutines) {
   escaped = new int(1);
   EXPECT_GT(g_allocs.load(), before);
   delete static_cast<int*>(escaped);
+}
+
+}  // namespace
+}  // namespace holistic
+
+// Real data: SUN RGB-D frames (mmdetection3d's samples). Each label's 3D box, projected
+// with the frame's Rtilt and K through our camera model, must land roughly on its 2D box.
+namespace holistic {
+namespace {
+
+std::vector<double> read_numbers(const std::filesystem::path& p, int line_index) {
+  std::ifstream in(p);
+  std::string line;
+  for (int k = 0; k <= line_index; ++k) std::getline(in, line);
+  std::istringstream ss(line);
+  std::vector<double> v;
+  double x;
+  while (ss >> x) v.push_back(x);
+  return v;
+}
+
+TEST(RealData, SunRgbdBoxesProjectOntoTheir2dBoxes) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto dir = testing::shared_dir() / "data" / "sunrgbd-samples";
+  Mat3 A;
+  A << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  double iou_sum = 0;
+  int boxes = 0;
+  for (const char* frame : {"000001", "000002", "000003", "000004"}) {
+    const auto calib = dir / "calib" / (std::string(frame) + ".txt");
+    const std::vector<double> rt = read_numbers(calib, 0), k = read_numbers(calib, 1);
+    ASSERT_EQ(rt.size(), 9u);
+    ASSERT_EQ(k.size(), 9u);
+    Mat3 Rtilt, K;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) {  // column-major in the file
+        Rtilt(r, c) = rt[3 * c + r];
+        K(r, c) = k[3 * c + r];
+      }
+    Camera cam;
+    cam.K = K;
+    cam.cam_from_world = A * Rtilt.transpose();
+    ASSERT_TRUE(is_rotation(cam.cam_from_world, 1e-3));
+    std::ifstream labels(dir / "label" / (std::string(frame) + ".txt"));
+    std::string line;
+    while (std::getline(labels, line)) {
+      std::istringstream ss(line);
+      std::string name;
+      double x, y, w, h, cx, cy, cz, hw, hl, hh, o0, o1;
+      ss >> name >> x >> y >> w >> h >> cx >> cy >> cz >> hw >> hl >> hh >> o0 >> o1;
+      // votenet: half sizes (w across, l along the heading), heading from (o0, o1).
+      const YawBox box{Vec3(cx, cy, cz), Vec3(2 * hl, 2 * hw, 2 * hh), std::atan2(o1, o0)};
+      ConvexPolygon hull;
+      projected_hull(box, cam, &hull);
+      ASSERT_FALSE(hull.empty()) << frame << " " << name;
+      Rect2 r = bounding_rect(hull);
+      r = {std::max(r.x1, 0.0), std::max(r.y1, 0.0), std::min(r.x2, 730.0), std::min(r.y2, 530.0)};
+      iou_sum += rect_iou(r, Rect2{x, y, x + w, y + h});
+      ++boxes;
+    }
+  }
+  ASSERT_GT(boxes, 10);
+  // Annotators drew the 2D and 3D boxes separately, so they agree only roughly; a wrong
+  // frame convention (transposed Rtilt, swapped axes) gives well under 0.3.
+  EXPECT_GT(iou_sum / boxes, 0.6) << boxes << " boxes";
+  std::cout << "mean IoU of projected SUN RGB-D boxes with their 2D boxes: " << iou_sum / boxes
+            << " over " << boxes << " boxes\n";
 }
 
 }  // namespace
