@@ -9,19 +9,9 @@ target_compile_definitions(holistic_test_support INTERFACE
   HOLISTIC_SHARED_DIR="${HOLISTIC_SHARED_DIR}"
   HOLISTIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# holistic_test(<module> [extra libraries]): tests may build their scenes with higher
-# layers (e.g. the synth builder), never the other way round.
-function(holistic_test module)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_test.cc AND TARGET holistic_${module})
-    add_executable(${module}_test ${module}_test.cc)
-    target_link_libraries(${module}_test PRIVATE holistic_${module} ${ARGN} holistic_test_support
-                          GTest::gtest_main)
-    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60)
-  endif()
-endfunction()
-
-# holistic_named_test(<file stem> <module> [extra libraries]): a second test file of a
-# module whose tests would not fit one file.
+# holistic_named_test(<file stem> <module> [extra libraries]): tests/<stem>_test.cc
+# linking holistic_<module>. Tests may build their scenes with higher layers (e.g. the
+# synth builder), never the other way round.
 function(holistic_named_test stem module)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stem}_test.cc AND TARGET holistic_${module})
     add_executable(${stem}_test ${stem}_test.cc)
@@ -29,6 +19,11 @@ function(holistic_named_test stem module)
                           GTest::gtest_main)
     gtest_discover_tests(${stem}_test DISCOVERY_TIMEOUT 60)
   endif()
+endfunction()
+
+# holistic_test(<module> [extra libraries]): the module's own test file.
+function(holistic_test module)
+  holistic_named_test(${module} ${module} ${ARGN})
 endfunction()
 
 holistic_test(geometry)
