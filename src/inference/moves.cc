@@ -17,19 +17,24 @@ double crowd_factor(const Problem& problem) {
   return std::min(1.0, 10.0 / std::max(1, problem.num_objects() + problem.num_humans()));
 }
 
-Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng& rng) {
-  Move m;
+NodeId draw_node(const Problem& problem, const InferOptions& o, Rng& rng) {
   const int entities = static_cast<int>(problem.movable.size());
   const double u = rng.uniform();
-  const StepSizes& s = o.steps;
   const double crowd = crowd_factor(problem);
   const double p_camera = o.camera_move_probability * crowd;
-  if (u < p_camera) {
-    m.node = kCameraNode;
+  if (u < p_camera) return kCameraNode;
+  if (u < p_camera + o.layout_move_probability * crowd || entities == 0) return kLayoutNode;
+  return problem.movable[rng.index(entities)];
+}
+
+Move draw_dynamic(const Problem& problem, NodeId node, const InferOptions& o, double scale, Rng& rng) {
+  Move m;
+  m.node = node;
+  const StepSizes& s = o.steps;
+  if (node == kCameraNode) {
     m.dynamic = rng.uniform() < 0.5 ? Dynamic::kPitch : Dynamic::kRoll;
     m.step = s.camera_rad;
-  } else if (u < p_camera + o.layout_move_probability * crowd || entities == 0) {
-    m.node = kLayoutNode;
+  } else if (node == kLayoutNode) {
     if (rng.uniform() < 0.7) {
       m.dynamic = Dynamic::kWall;
       m.axis = rng.index(4);
@@ -39,8 +44,7 @@ Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng&
       m.step = s.floor_m;
     }
   } else {
-    m.node = problem.movable[rng.index(entities)];
-    const bool object = problem.is_object_node(m.node);
+    const bool object = problem.is_object_node(node);
     // Objects: 4 translations, rotate, scale, scale one axis; humans: no per-axis scale.
     const int k = rng.index(object ? 7 : 6);
     m.dynamic = static_cast<Dynamic>(k);
@@ -54,6 +58,11 @@ Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng&
   // the proposal ratio.
   m.step *= scale * (0.25 + std::abs(rng.normal()));
   return m;
+}
+
+Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng& rng) {
+  const NodeId node = draw_node(problem, o, rng);
+  return draw_dynamic(problem, node, o, scale, rng);
 }
 
 void apply_move(const Problem& problem, const Move& m, double multiple, NodeValue* out) {

@@ -37,6 +37,10 @@ double crowd_factor(const Problem& problem);
 // Draws a node (the camera, the layout or one of problem.movable) and a dynamic for it,
 // with a step scaled by `step_scale` in (0, 1].
 Move draw_move(const Problem& problem, const InferOptions& options, double step_scale, Rng& rng);
+// The two halves of draw_move: which node, then which dynamic and step for it.
+NodeId draw_node(const Problem& problem, const InferOptions& options, Rng& rng);
+Move draw_dynamic(const Problem& problem, NodeId node, const InferOptions& options, double step_scale,
+                  Rng& rng);
 
 // Writes into *out the value of move.node after applying the move `multiple` times
 // (multiple = +1, -1 or +2). `out` must hold the node's current value on entry.
