@@ -57,7 +57,7 @@ struct InferOptions {
                                      // place that a match accepts ("or none")
   double top_down_threshold = 0.6;   // action probability for phase 4 sampling
 
-  double scene_scale_probability = 0.02;  // of the global camera-height move
+  double scene_scale_probability = 0.01;  // of the global camera-height move
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;
 
