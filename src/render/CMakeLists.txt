@@ -1,1 +1,13 @@
 holistic_layer(render holistic_inference)
+if(TARGET holistic_render)
+  # OpenCV draws and encodes the pictures; tinygltf (Debian ships it as a shared library,
+  # so no TINYGLTF_IMPLEMENTATION unit here) writes and reads back the glb.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(TinyGLTF REQUIRED)
+  target_include_directories(holistic_render PUBLIC ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(holistic_render PUBLIC ${OpenCV_LIBS} TinyGLTF::TinyGLTF)
+  # Where viewer.html's three.js bundle is looked for when HOLISTIC_WEB_DIR is not set
+  # (scripts/install-web-deps builds it there).
+  target_compile_definitions(holistic_render PRIVATE
+    HOLISTIC_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+endif()
