@@ -1,0 +1,185 @@
+// `holistic bench`: the paper's Tables 1-3 and the physics ablation on synthetic scenes
+// (generated, or read from a `holistic synth` folder), in one command.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "commands.h"
+#include "eval/bench.h"
+#include "progress.h"
+#include "scene/io.h"
+#include "synth/generator.h"
+
+namespace holistic::cli {
+namespace {
+
+struct BenchArgs {
+  int count = 200;
+  std::uint64_t seed = 1;
+  std::uint64_t infer_seed = 1;
+  bool infer_seed_given = false;
+  int threads = 0;
+  std::string folder, config, per_scene, save;
+  bool json = false, diagnose = false;
+};
+
+std::string per_scene_csv(const BenchResult& r) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "scene,variant,iou2d,iou3d,depth_m,pose3d_m,pose2d_px,miss_rate,violation_m,collision_m3,"
+         "energy_result,energy_truth\n";
+  for (const SceneBench& s : r.scenes)
+    for (int v = 0; v < kNumVariants; ++v) {
+      const EvalSums& e = s.sums[v];
+      out << s.name << ',' << variant_name(v);
+      for (const Mean* m : {&e.iou2d, &e.iou3d, &e.depth_m, &e.pose3d_m, &e.pose2d_px, &e.miss, &e.violation_m,
+                            &e.collision_m3})
+        out << ',' << m->value();
+      if (r.diagnosed && v != kInitialState) out << ',' << s.energy[v].result_total << ',' << s.energy[v].truth_total;
+      else out << ",,";
+      out << '\n';
+    }
+  return out.str();
+}
+
+int run_bench_command(const BenchArgs& a) {
+  BenchOptions options;
+  if (!a.config.empty()) {
+    std::ifstream in(a.config);
+    if (!in) {
+      std::cerr << "holistic bench: " << a.config << ": cannot open the config file\n";
+      return kExitBadInput;
+    }
+    try {
+      options.infer.update_from_json(nlohmann::json::parse(in));
+    } catch (const nlohmann::json::parse_error& e) {
+      std::cerr << "holistic bench: " << a.config << ": not JSON: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "holistic bench: " << a.config << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (a.infer_seed_given) options.infer.seed = a.infer_seed;
+  options.threads = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  options.diagnose = a.diagnose;
+  options.keep_scenes = !a.save.empty();
+  std::string why;
+  if (a.count < 1 && a.folder.empty()) why = "--count must be at least 1";
+  else options.validate(&why);
+  if (!why.empty()) {
+    std::cerr << "holistic bench: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
+    return kExitBadInput;
+  }
+
+  std::function<BenchCase(int)> make_case;
+  int count = a.count;
+  std::vector<std::filesystem::path> dirs;
+  SynthOptions synth;
+  synth.seed = a.seed;
+  if (!a.folder.empty()) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(a.folder, ec))
+      if (e.is_directory() && std::filesystem::exists(e.path() / "gt.json") &&
+          std::filesystem::exists(e.path() / "init.json"))
+        dirs.push_back(e.path());
+    if (ec || dirs.empty()) {
+      std::cerr << "holistic bench: " << a.folder << ": no scene folders with init.json and gt.json\n";
+      return kExitBadInput;
+    }
+    std::sort(dirs.begin(), dirs.end());
+    count = static_cast<int>(dirs.size());
+    make_case = [&dirs](int k) {
+      return BenchCase{dirs[k].filename().string(), read_scene_file((dirs[k] / "init.json").string()),
+                       read_scene_file((dirs[k] / "gt.json").string())};
+    };
+  } else {
+    make_case = [&synth](int k) {
+      SynthScene s = generate_scene(synth, k);
+      return BenchCase{s.name, std::move(s.initial), std::move(s.truth)};
+    };
+  }
+
+  Progress progress("bench", count);
+  BenchResult result;
+  try {
+    result = run_bench(count, make_case, options, [&](int done, int total) { progress.update(done); });
+  } catch (const InputError& e) {
+    progress.finish();
+    std::cerr << "holistic bench: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  progress.finish();
+  if (!a.per_scene.empty()) {
+    try {
+      write_text_atomic(a.per_scene, per_scene_csv(result));
+    } catch (const std::runtime_error& e) {
+      std::cerr << "holistic bench: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (!a.save.empty()) {
+    try {
+      for (const SceneBench& s : result.scenes) {
+        const std::filesystem::path d = std::filesystem::path(a.save) / s.name;
+        std::filesystem::create_directories(d);
+        write_scene_file((d / "gt.json").string(), s.truth);
+        for (int v = 0; v < kNumVariants; ++v)
+          write_scene_file((d / (std::string(variant_name(v)) + ".json")).string(), s.scenes[v]);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "holistic bench: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (a.json) {
+    nlohmann::json j = bench_json(result);
+    j["scene_source"] = a.folder.empty() ? "synth seeds " + std::to_string(a.seed) + ".." +
+                                               std::to_string(a.seed + count - 1)
+                                         : a.folder;
+    j["infer_seed"] = options.infer.seed;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    if (a.folder.empty())
+      std::cout << "Synthetic scenes, seeds " << a.seed << ".." << a.seed + count - 1 << "; inference seed "
+                << options.infer.seed << " + scene index\n\n";
+    else
+      std::cout << "Scenes from " << a.folder << "; inference seed " << options.infer.seed << " + scene index\n\n";
+    std::cout << bench_tables(result);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner register_bench(CLI::App& app);
+HOLISTIC_COMMAND("bench", "Run the paper's Tables 1-3 and the physics ablation on synthetic scenes", register_bench,
+                 80);
+
+Runner register_bench(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  app.add_option("-n,--count", a->count, "Number of generated scenes (default 200, the published benchmark)");
+  app.add_option("--seed", a->seed, "Seed of the first generated scene (default 1: seeds 1..200)");
+  app.add_option("--infer-seed", a->infer_seed, "Inference seed of the first scene (default 1)")
+      ->each([a](const std::string&) { a->infer_seed_given = true; });
+  app.add_option("--folder", a->folder, "Read DIR/*/init.json and DIR/*/gt.json instead of generating scenes");
+  app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
+  app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
+  app.add_flag("--json", a->json, "Print the results as JSON instead of tables");
+  app.add_flag("--diagnose", a->diagnose,
+               "Also compare each result's energy with the truth's (sampler or model at fault?)");
+  app.add_option("--save", a->save,
+                 "Write DIR/<scene>/{gt,initial,full,no_hoi,no_physics}.json (for holistic eval --folder)");
+  app.add_option("--per-scene", a->per_scene, "Write per-scene, per-variant metrics as CSV to this file");
+  app.footer(
+      "Variants: the initial state (init.json as is), the full model, w/o HOI (no interaction\n"
+      "energy, matching or top-down sampling) and w/o physics (no support or collision energy).\n"
+      "Results are the same for the same seeds whatever the number of threads.\n"
+      "Example: holistic bench --count 200 --seed 1 --diagnose");
+  return [a]() { return run_bench_command(*a); };
+}
+
+}  // namespace holistic::cli
