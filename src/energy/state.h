@@ -48,6 +48,9 @@ struct ObjectObservation {
   bool container = false;
   Vec3 size_mean_m = Vec3(0.5, 0.5, 0.5);
   Vec3 size_std_m = Vec3(0.25, 0.25, 0.25);
+  // Height of the seat surface as a fraction of the box height: below 1 for seats with a
+  // backrest (chairs, sofas), whose box top is the backrest, not where one sits.
+  double seat_height_fraction = 1.0;
 };
 
 struct HumanObservation {

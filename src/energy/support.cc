@@ -76,7 +76,9 @@ double SupportTerm::edge_energy(const Problem& problem, const SupportEdge& e,
         return 0.0;
       case ParentKind::kObject: {
         const YawBox& seat = view.object(e.parent_object);
-        return 1.0 - xy_overlap_ratio(seat_patch(h), seat) + std::abs(h.seat_z() - seat.top_z());
+        const double seat_top =
+            seat.bottom_z() + problem.objects[e.parent_object].seat_height_fraction * seat.size.z();
+        return 1.0 - xy_overlap_ratio(seat_patch(h), seat) + std::abs(h.seat_z() - seat_top);
       }
     }
   }

@@ -2,7 +2,8 @@
 //   E_o = 1 - area(child ∩ parent) / area(child) in the xy-plane   (0 on the floor)
 //   E_height = |bottom of child - top of parent|                     (0 on a wall)
 // Humans: a standing person's soles rest on the floor; a sitting person's seat surface
-// (pelvis minus kSeatDropM) rests on the top of the seat, with a 0.3 m square contact
+// (pelvis minus kSeatDropM) rests on the seat surface (the box top, or lower for seats
+// with a backrest: ObjectObservation::seat_height_fraction), with a 0.3 m square contact
 // patch under the pelvis as the child's footprint. A wall-supported object scores the
 // distance from its footprint to the nearest wall instead of E_o.
 #pragma once

@@ -38,6 +38,14 @@ YawBox room_around(const SceneState& s) {
 
 }  // namespace
 
+void set_category_priors(const Category& c, ObjectObservation* obs) {
+  obs->container = c.container;
+  obs->size_mean_m = c.size_mean_m;
+  obs->size_std_m = c.size_std_m;
+  // Seat 0.45 m up in a 0.85 m chair or sofa box (the rest is the backrest).
+  obs->seat_height_fraction = (c.name == "chair" || c.name == "sofa") ? 0.45 / 0.85 : 1.0;
+}
+
 ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
   ConvertedScene out;
   Problem& P = out.problem;
@@ -60,10 +68,7 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     obs.bbox2d = o.bbox2d;
     obs.score = o.score;
     obs.category = o.category >= 0 ? o.category : categories.find(o.label);
-    const Category& c = categories[obs.category];
-    obs.container = c.container;
-    obs.size_mean_m = c.size_mean_m;
-    obs.size_std_m = c.size_std_m;
+    set_category_priors(categories[obs.category], &obs);
     P.objects.push_back(obs);
     S.objects.push_back(*o.box3d);
   }

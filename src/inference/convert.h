@@ -25,6 +25,9 @@ struct ConvertedScene {
   int fixed_hoi_edges = 0;     // HOI edges that came with the input
 };
 
+// Fills an observation's category-derived fields (container, size prior, seat height).
+void set_category_priors(const Category& category, ObjectObservation* observation);
+
 // Builds the problem and the initial state. A missing layout becomes the smallest room
 // (with a 0.5 m margin) around the objects and people, its floor at their lowest point.
 ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories);

@@ -5,9 +5,14 @@
 #include <tuple>
 
 #include "energy/support.h"
+#include "inference/convert.h"
 
 namespace holistic {
 namespace {
+
+// How far (m) a child's bottom may be from a candidate parent's top, and its centre
+// beyond the parent's footprint, for the parent to be considered.
+constexpr double kSupportReachM = 0.3;
 
 double sit_probability(const Problem& problem, int human) {
   return problem.humans[human].actions[kSit];
@@ -52,10 +57,15 @@ bool choose_support(const SceneState& state, const InferOptions& options,
     for (int j = 0; j < no; ++j) {
       if (j == i) continue;
       const YawBox& other = state.objects[j];
-      // A parent's top lies below the child's centre: this keeps the support graph
-      // acyclic (child centre > parent top > parent centre).
-      if (other.top_z() >= box.center.z()) continue;
-      if (footprint_intersection_area(box, other) <= 0.0) continue;
+      // A parent's centre lies below the child's: this keeps the support graph acyclic.
+      // The rest only asks the parent to be near, not already right: a rough initial
+      // state often has a cup's bottom a little below the table top or beside it, and a
+      // cup handed to the floor slides down its ray and never comes back.
+      if (other.center.z() >= box.center.z()) continue;
+      if (std::abs(box.bottom_z() - other.top_z()) > kSupportReachM) continue;
+      const double dx = box.center.x() - other.center.x(), dy = box.center.y() - other.center.y();
+      const double reach = other.footprint_radius() + kSupportReachM;
+      if (dx * dx + dy * dy > reach * reach) continue;
       consider({child, ParentKind::kObject, j}, categories[problem->objects[j].category].name);
     }
     chosen.push_back(best);
@@ -147,9 +157,7 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       box.yaw = g.pose.yaw;
       ObjectObservation obs;
       obs.category = cat;
-      obs.container = c.container;
-      obs.size_mean_m = c.size_mean_m;
-      obs.size_std_m = c.size_std_m;
+      set_category_priors(c, &obs);
       obs.score = problem->humans[h].actions[a];
       // Objects come before humans in the node numbering; appending an object shifts
       // the human nodes, which is why the caller rebinds and re-chooses support next.
