@@ -1,25 +1,13 @@
 #include "geometry/camera.h"
 
+#include "geometry/rotation.h"
+
 #include <cmath>
 
 #include <Eigen/LU>
 
 namespace holistic {
 namespace {
-
-Mat3 rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 r;
-  r << 1, 0, 0, 0, c, -s, 0, s, c;
-  return r;
-}
-
-Mat3 rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 r;
-  r << c, 0, s, 0, 1, 0, -s, 0, c;
-  return r;
-}
 
 // Box edges as corner index pairs, in the corner order of YawBox::corners().
 constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},

@@ -1,5 +1,7 @@
 #include "init/pose_library.h"
 
+#include "geometry/rotation.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -72,24 +74,6 @@ Joints3 pose_variation(bool sitting, Action hands, double sigma_m, Rng& rng) {
 
 // ---- Postures -------------------------------------------------------------------------
 
-Mat3 rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 r;
-  r << 1, 0, 0, 0, c, -s, 0, s, c;
-  return r;
-}
-Mat3 rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 r;
-  r << c, 0, s, 0, 1, 0, -s, 0, c;
-  return r;
-}
-Mat3 rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 r;
-  r << c, -s, 0, s, c, 0, 0, 0, 1;
-  return r;
-}
 
 bool in_subtree(int joint, int root) {
   for (int j = joint; j >= 0; j = kJointParent[j])
