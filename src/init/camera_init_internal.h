@@ -1,0 +1,20 @@
+// Pieces of the camera estimator shared by its two passes (camera_init.cc,
+// camera_init_refine.cc). Not a public interface.
+#pragma once
+
+#include "init/camera_init.h"
+
+namespace holistic::camera_detail {
+
+// The implied height of an item's top above its contact plane for a camera 1 m above
+// that plane (heights scale with the camera height); NaN when the contact is not seen.
+double unit_height(const HeightEvidence& e, const Mat3& K, const Mat3& cam_from_world);
+
+// Cauchy loss with scale c: c^2/2 log(1 + e^2/c^2).
+double cauchy(double e, double c);
+
+// An item's log-height residual in spreads at camera height h, given its unit height z
+// (NaN when z is); one-sided for items cut by the image top.
+double height_residual(const HeightEvidence& e, double z, double h);
+
+}  // namespace holistic::camera_detail

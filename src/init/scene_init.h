@@ -1,0 +1,90 @@
+// `holistic init` and `holistic run` as library calls: from a scene document holding 2D
+// observations (detections with labels, keypoints, K and the image size) to a first 3D
+// parse graph, and from there through joint inference.
+//
+//   1. camera pitch, roll and height (camera_init.h) unless given;
+//   2. a 3D box per detection on its support (object_init.h); then the camera's second
+//      pass from those boxes, and the boxes again on its floor;
+//   3. people: 3D poses and missing actions (human_init.h, the other half of init); a
+//      well-seen person it cannot lift gets the posture template on the floor, one with
+//      too few joints is left without a pose (warnings say so);
+//   4. the room around everything placed (layout_init.h);
+//   5. support relations for the objects: the parent each was placed on (paper eq. 7's
+//      terms plus the fit); for boxes the input kept, eq. 7's argmin given the state
+//      (inference/relations.h choose_support).
+// What the input already has (box3d, joints3d, actions, camera rotation, layout) is kept.
+// No randomness: the same input and options give the same output, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "init/camera_init.h"
+#include "init/human_init.h"
+#include "init/layout_init.h"
+#include "init/object_init.h"
+#include "inference/infer.h"
+#include "scene/scene.h"
+
+namespace holistic {
+
+struct SceneInitOptions {
+  std::uint64_t seed = 1;  // handed to the human step; the scene steps are deterministic
+  CameraInitOptions camera;
+  ObjectInitOptions objects;
+  LayoutInitOptions layout;
+  HumanInitOptions humans;
+  // Place people the lift leaves out, though they show at least humans.min_joints joints,
+  // with the posture template on the floor.
+  bool template_fallback = true;
+  bool write_support = true;      // write the objects' support relations
+  // init_and_infer only: detections cut by the image border are shown to inference
+  // with their cut sides extended to where init's box projects (the energy compares
+  // the uncut projection with the detection); the output keeps the given boxes.
+  bool extend_cut_detections = true;
+
+  bool validate(std::string* error) const;
+};
+
+struct InitReport {
+  CameraEstimate camera;
+  ObjectInitReport objects;
+  HumanInitReport humans;
+  LayoutInitReport layout;
+  std::vector<std::string> template_placed;  // ids of people given a template pose
+  std::vector<std::string> warnings;         // everything a user should read
+  double milliseconds = 0.0;                 // wall time of the whole init
+  // Wall time per stage (ms): camera (both passes), objects (both placements), people
+  // (lift and actions), room and relations.
+  double camera_ms = 0, objects_ms = 0, humans_ms = 0, layout_ms = 0;
+};
+
+struct InitResult {
+  Scene scene;
+  InitReport report;
+};
+
+// Throws std::invalid_argument when the options do not validate.
+InitResult init_scene(const Scene& observations, const SceneInitOptions& options);
+
+struct RunResult {
+  Scene scene;     // after inference; people init could not place are carried through
+  Scene initial;   // as init left it
+  InitReport init;
+  InferReport infer;
+};
+
+// init_scene, then infer. People without a pose after init (no usable keypoints) take no
+// part in inference and come back unchanged.
+RunResult init_and_infer(const Scene& observations, const SceneInitOptions& init_options,
+                         const InferOptions& infer_options);
+
+// A short human-readable summary of the report (one line per stage, then warnings).
+std::string describe(const InitReport& report);
+
+// The report as JSON for the output's meta.init (no timings: the output stays
+// identical from run to run).
+nlohmann::json report_json(const InitReport& report);
+
+}  // namespace holistic

@@ -1,0 +1,489 @@
+// The scene half of `holistic init`: camera estimation, object boxes and supports, the
+// room, the pipeline and `run`, and the adapters; with the figures printed
+// (synthetic Table 1 metrics after init and after run, SUN RGB-D camera and 3D IoU,
+// Total3D demo plausibility). Real-data tests skip without ../shared.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "energy/support.h"
+#include "init/adapters.h"
+#include "init/scene_init.h"
+#include "scene/io.h"
+#include "shared_data.h"
+#include "synth/builder.h"
+
+namespace holistic {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180.0;
+
+// The observations a detector and a keypoint detector would give: 2D only (plus the
+// actions, which the pipeline treats as detector output), nothing 3D, no relations.
+Scene observations_of(const Scene& truth) {
+  Scene s = truth;
+  std::erase_if(s.objects, [](const SceneObject& o) { return !o.bbox2d; });
+  for (SceneObject& o : s.objects) o.box3d.reset();
+  for (SceneHuman& h : s.humans) h.pose.reset();
+  s.layout.reset();
+  s.support.clear();
+  s.hoi.clear();
+  s.has_rotation = false;
+  s.camera.cam_from_world = level_cam_from_world();
+  return s;
+}
+
+double true_height(const Scene& t) { return -t.layout->bottom_z(); }
+void true_angles(const Scene& t, double* p, double* r) { pitch_roll_from_cam_from_world(t.camera.cam_from_world, p, r); }
+
+// Table 1's object metrics against a truth: 2D IoU of the projected box (clipped to the
+// image, as the truth's boxes are) with the truth's 2D box, 3D IoU, and the error of the
+// camera-to-centre distance (m). Means over the truth's objects that have a 2D box.
+struct Table1 {
+  double iou2d = 0, iou3d = 0, depth = 0;
+  int n = 0;
+  void add(const Table1& o) {
+    iou2d += o.iou2d;
+    iou3d += o.iou3d;
+    depth += o.depth;
+    n += 1;
+  }
+  Table1 mean() const { return {iou2d / n, iou3d / n, depth / n, n}; }
+};
+Table1 table1(const Scene& est, const Scene& truth) {
+  Table1 m;
+  for (const SceneObject& t : truth.objects) {
+    const int k = est.find_object(t.id);
+    if (!t.bbox2d || !t.box3d || k < 0 || !est.objects[k].box3d) continue;
+    const YawBox& b = *est.objects[k].box3d;
+    Rect2 r;
+    const bool seen = projected_rect(b, est.camera, est.image->width, est.image->height, &r);
+    m.iou2d += seen ? rect_iou(r, *t.bbox2d) : 0.0;
+    m.iou3d += iou3d(b, *t.box3d);
+    m.depth += std::abs(b.center.norm() - t.box3d->center.norm());
+    ++m.n;
+  }
+  if (m.n) m = {m.iou2d / m.n, m.iou3d / m.n, m.depth / m.n, m.n};
+  return m;
+}
+
+SceneInitOptions variant() {
+  SceneInitOptions o;
+  if (const char* v = std::getenv("INIT_SKIP_HIDDEN")) o.camera.skip_hidden_bottoms = std::atoi(v);
+  if (const char* v = std::getenv("INIT_HIDDEN_BOTTOMS")) o.objects.hidden_bottoms = std::atoi(v);
+  if (const char* v = std::getenv("INIT_HIDDEN_PENALTY")) o.objects.hidden_bottom_penalty = std::atof(v);
+  if (const char* v = std::getenv("INIT_EXTEND_CUT")) o.extend_cut_detections = std::atoi(v);
+  if (const char* v = std::getenv("INIT_ROLL_STD")) o.camera.roll_prior_std_rad = std::atof(v) * M_PI / 180;
+  if (const char* v = std::getenv("INIT_PITCH_STD")) o.camera.pitch_prior_std_rad = std::atof(v) * M_PI / 180;
+  return o;
+}
+
+// Synthetic scenes: the office (seed 0) and random rooms of 10 objects, 2 people.
+Scene synthetic(int k) { return k == 0 ? make_office_scene() : make_random_scene(10, 2, k); }
+
+TEST(CameraInit, RecoversPitchRollHeightFromFloorEvidence) {
+  double worst_pitch = 0, worst_roll = 0, worst_h = 0;
+  for (int k = 0; k < 6; ++k) {
+    const Scene t = synthetic(k);
+    const CameraEstimate e = estimate_camera(observations_of(t), CameraInitOptions{});
+    double p, r;
+    true_angles(t, &p, &r);
+    EXPECT_EQ(e.source, "estimated");
+    EXPECT_GT(e.evidence_objects, 0);
+    worst_pitch = std::max(worst_pitch, std::abs(e.pitch_rad - p) / kDeg);
+    worst_roll = std::max(worst_roll, std::abs(e.roll_rad - r) / kDeg);
+    worst_h = std::max(worst_h, std::abs(e.height_m - true_height(t)));
+  }
+  std::printf("[camera, first pass, 6 synthetic scenes] worst |error|: pitch %.2f deg, roll %.2f deg, height %.3f m\n",
+              worst_pitch, worst_roll, worst_h);
+  EXPECT_LT(worst_pitch, 3.0);
+  EXPECT_LT(worst_roll, 1.5);
+  EXPECT_LT(worst_h, 0.25);
+}
+
+TEST(CameraInit, ImpliedHeightsAreRightAtTheTrueCamera) {
+  const Scene t = make_random_scene(10, 2, 3);
+  for (const HeightEvidence& e : collect_height_evidence(t, CameraInitOptions{})) {
+    if (e.top_cut) continue;
+    const double z = implied_height(e, t.camera.K, t.camera.cam_from_world, true_height(t));
+    EXPECT_NEAR(z / e.top_height_m, 1.0, 0.06) << (e.human ? "human " : "object ") << e.index;
+  }
+}
+
+TEST(CameraInit, PriorWithoutEvidenceAndGivenRotationKept) {
+  Scene empty = observations_of(make_office_scene());
+  empty.objects.clear();
+  empty.humans.clear();
+  const CameraInitOptions o;
+  const CameraEstimate e = estimate_camera(empty, o);
+  EXPECT_EQ(e.source, "prior");
+  EXPECT_DOUBLE_EQ(e.pitch_rad, o.pitch_prior_mean_rad);
+  EXPECT_DOUBLE_EQ(e.roll_rad, 0.0);
+  EXPECT_DOUBLE_EQ(e.height_m, o.height_prior_mean_m);
+
+  const Scene t = make_office_scene();
+  Scene with_rotation = observations_of(t);
+  with_rotation.camera.cam_from_world = t.camera.cam_from_world;
+  with_rotation.has_rotation = true;
+  const CameraEstimate g = estimate_camera(with_rotation, o);
+  EXPECT_EQ(g.source, "given_rotation");
+  double p, r;
+  true_angles(t, &p, &r);
+  EXPECT_NEAR(g.pitch_rad, p, 1e-12);
+  EXPECT_NEAR(g.height_m, true_height(t), 0.15);
+
+  // A known height holds through both passes; only the angles are estimated.
+  SceneInitOptions known = variant();
+  known.camera.known_height_m = 1.55;
+  const InitResult k = init_scene(observations_of(t), known);
+  EXPECT_DOUBLE_EQ(k.report.camera.height_m, 1.55);
+  EXPECT_NEAR(k.scene.layout->bottom_z(), -1.55, 1e-12);
+
+  std::string why;
+  CameraInitOptions bad;
+  bad.pitch_min_rad = 1.0;
+  EXPECT_FALSE(bad.validate(&why));
+  EXPECT_NE(why.find("pitch"), std::string::npos);
+}
+
+TEST(ObjectInit, FitsADetectionAtTheTrueCamera) {
+  const Scene t = make_office_scene();
+  const SceneObject& chair = t.objects[t.find_object("chair2")];
+  const Category& c = CategoryTable::builtin()[chair.category];
+  FitRequest q;
+  q.camera = &t.camera;
+  q.image_width = t.image->width;
+  q.image_height = t.image->height;
+  q.detection = *chair.bbox2d;
+  q.size_mean_m = c.size_mean_m;
+  q.size_std_m = c.size_std_m;
+  q.support_z = t.layout->bottom_z();
+  q.yaw = chair.box3d->yaw;
+  const BoxFit f = fit_box(q, ObjectInitOptions{});
+  ASSERT_TRUE(f.ok);
+  EXPECT_GT(f.iou, 0.99);
+  EXPECT_NEAR(f.box.bottom_z(), t.layout->bottom_z(), 1e-9);  // rests on the floor
+  EXPECT_GT(iou3d(f.box, *chair.box3d), 0.8);
+}
+
+TEST(ObjectInit, PlacesSmallObjectsOnTheirSupporter) {
+  const Scene t = make_office_scene();
+  Scene s = observations_of(t);
+  s.camera.cam_from_world = t.camera.cam_from_world;
+  s.has_rotation = true;
+  const ObjectInitReport rep = init_objects(&s, t.layout->bottom_z(), ObjectInitOptions{});
+  for (const ObjectInitEntry& e : rep.objects) {
+    if (e.id == "laptop1") EXPECT_EQ(e.parent, "desk1");
+    else EXPECT_EQ(e.parent, "floor") << e.id;
+    EXPECT_GT(e.iou, 0.95) << e.id;
+  }
+  const YawBox& laptop = *s.objects[s.find_object("laptop1")].box3d;
+  const YawBox& desk = *s.objects[s.find_object("desk1")].box3d;
+  EXPECT_NEAR(laptop.bottom_z(), desk.top_z(), 1e-9);
+}
+
+TEST(LayoutInit, ContainsEverythingAndTheCamera) {
+  InitResult r = init_scene(observations_of(make_random_scene(10, 2, 4)), variant());
+  const YawBox& room = *r.scene.layout;
+  EXPECT_NEAR(room.bottom_z(), -r.report.camera.height_m, 1e-9);
+  EXPECT_TRUE(room.contains(Vec3::Zero()));
+  for (const SceneObject& o : r.scene.objects) EXPECT_LT(volume_outside(*o.box3d, room), 1e-9) << o.id;
+  for (const SceneHuman& h : r.scene.humans) {
+    if (!h.pose) continue;
+    for (const Vec3& j : h.pose->joints_in_world()) EXPECT_TRUE(room.contains(j)) << h.id;
+  }
+  EXPECT_GE(room.size.z(), LayoutInitOptions{}.height_m - 1e-9);
+}
+
+// The first figure: observations only, Table 1 after init and after run.
+TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
+  constexpr int kScenes = 10;
+  Table1 init_sum, run_sum, cold_sum;
+  double ms = 0;
+  InferOptions cold;  // every phase started cold, for the record
+  for (PhaseSchedule* p : {&cold.phase1, &cold.phase3, &cold.phase4}) {
+    p->t_start = 0.003;
+    p->t_end = 0.001;
+  }
+  for (int k = 0; k < kScenes; ++k) {
+    const Scene t = synthetic(k);
+    const Scene obs = observations_of(t);
+    const RunResult run = init_and_infer(obs, variant(), InferOptions{});
+    const RunResult run_cold = init_and_infer(obs, variant(), cold);
+    init_sum.add(table1(run.initial, t));
+    run_sum.add(table1(run.scene, t));
+    cold_sum.add(table1(run_cold.scene, t));
+    ms += run.init.milliseconds;
+  }
+  const Table1 a = init_sum.mean(), b = run_sum.mean(), c = cold_sum.mean();
+  std::printf("[Table 1, %d synthetic scenes, observations only]  2D IoU   3D IoU   depth (m)\n", kScenes);
+  std::printf("  after init                                  %6.3f   %6.3f   %6.3f   (init %.1f ms/scene)\n",
+              a.iou2d, a.iou3d, a.depth, ms / kScenes);
+  std::printf("  after run (infer's default schedule)        %6.3f   %6.3f   %6.3f\n", b.iou2d, b.iou3d, b.depth);
+  std::printf("  after run (all phases cold, t 0.003)        %6.3f   %6.3f   %6.3f\n", c.iou2d, c.iou3d, c.depth);
+  EXPECT_GT(a.iou2d, 0.95);
+  EXPECT_GT(a.iou3d, 0.35);
+  EXPECT_LT(a.depth, 0.2);
+  // Joint inference improves on init on every metric.
+  EXPECT_GT(b.iou2d, a.iou2d);
+  EXPECT_GT(b.iou3d, a.iou3d);
+  EXPECT_LT(b.depth, a.depth);
+}
+
+TEST(SceneInit, DeterministicAndKeepsWhatTheInputHas) {
+  const Scene t = make_random_scene(10, 2, 6);
+  Scene obs = observations_of(t);
+  obs.objects[0].box3d = *t.objects[t.find_object(obs.objects[0].id)].box3d;
+  const std::string first = scene_to_json(init_scene(obs, variant()).scene).dump();
+  const InitResult again = init_scene(obs, variant());
+  EXPECT_EQ(first, scene_to_json(again.scene).dump());
+  const YawBox& kept = *again.scene.objects[0].box3d;
+  EXPECT_EQ(kept.center, obs.objects[0].box3d->center);
+  EXPECT_TRUE(again.report.objects.objects[0].given);
+  for (size_t j = 0; j < obs.humans.size(); ++j)
+    for (const auto& [label, p] : obs.humans[j].actions) EXPECT_EQ(again.scene.humans[j].actions.at(label), p);
+  // Every object has a support relation, and the document reads back.
+  for (const SceneObject& o : again.scene.objects) {
+    bool related = false;
+    for (const SupportRelation& r : again.scene.support) related = related || r.child == o.id;
+    EXPECT_TRUE(related) << o.id;
+  }
+  EXPECT_NO_THROW(parse_scene_json(scene_to_json(again.scene), "init.json"));
+
+  const InferOptions io;
+  const std::string run1 = scene_to_json(init_and_infer(obs, variant(), io).scene).dump();
+  EXPECT_EQ(run1, scene_to_json(init_and_infer(obs, variant(), io).scene).dump());
+}
+
+TEST(SceneInit, RunCarriesWhatItCannotPlace) {
+  Scene obs = observations_of(make_office_scene({.with_standing_person = true}));
+  SceneObject ghost;  // neither a detection nor a box
+  ghost.id = "ghost";
+  ghost.label = "chair";
+  obs.objects.insert(obs.objects.begin(), ghost);
+  SceneHuman unseen;  // no keypoints
+  unseen.id = "h9";
+  obs.humans.insert(obs.humans.begin(), unseen);
+  const RunResult r = init_and_infer(obs, variant(), InferOptions{});
+  ASSERT_GE(r.scene.objects.size(), obs.objects.size());
+  EXPECT_EQ(r.scene.objects[0].id, "ghost");
+  EXPECT_FALSE(r.scene.objects[0].box3d);
+  ASSERT_EQ(r.scene.humans.size(), obs.humans.size());
+  EXPECT_EQ(r.scene.humans[0].id, "h9");
+  EXPECT_FALSE(r.scene.humans[0].pose);
+  for (size_t j = 1; j < r.scene.humans.size(); ++j) EXPECT_TRUE(r.scene.humans[j].pose) << r.scene.humans[j].id;
+  EXPECT_NO_THROW(parse_scene_json(scene_to_json(r.scene), "out.json"));
+}
+
+TEST(SceneInit, BadOptionsThrow) {
+  SceneInitOptions o;
+  o.objects.yaw_hypotheses = 0;
+  EXPECT_THROW(init_scene(observations_of(make_office_scene()), o), std::invalid_argument);
+}
+
+// ---- adapters ----
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("holistic_init_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+void write_file(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+TEST(Adapters, OpenPoseLayoutsDefaultKAndErrors) {
+  const fs::path d = temp_dir();
+  std::string k18 = "[", k25 = "[";
+  for (int i = 0; i < 18; ++i) k18 += (i ? "," : "") + std::to_string(100 + i) + "," + std::to_string(50 + 10 * i) + ",0.9";
+  for (int i = 0; i < 25; ++i) k25 += (i ? "," : "") + std::to_string(300 + i) + "," + std::to_string(40 + 9 * i) + ",0.8";
+  write_file(d / "pose.json", "{\"people\": [{\"pose_keypoints_2d\": " + k18 + "]}, {\"pose_keypoints_2d\": " + k25 + "]}]}");
+  ImportOptions o;
+  o.openpose_json = (d / "pose.json").string();
+  o.width = 640;
+  o.height = 480;
+  ImportReport rep;
+  const Scene s = import_observations(o, d.string(), &rep);
+  ASSERT_EQ(s.humans.size(), 2u);
+  EXPECT_EQ(*s.humans[0].keypoint_layout, KeypointLayout::kOpenpose18);
+  EXPECT_EQ(*s.humans[1].keypoint_layout, KeypointLayout::kBody25);
+  EXPECT_NEAR(s.camera.K(0, 0), 640 / (2 * std::tan(30 * kDeg)), 1e-9);  // the documented default
+  bool warned = false;
+  for (const std::string& w : rep.warnings) warned = warned || w.find("no intrinsics") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_NO_THROW(parse_scene_json(scene_to_json(s), "obs.json"));
+
+  write_file(d / "bad.json", "{\"people\": [{\"pose_keypoints_2d\": [1, 2, 3]}]}");
+  o.openpose_json = (d / "bad.json").string();
+  try {
+    import_observations(o, d.string(), nullptr);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path(), "/people/0/pose_keypoints_2d");
+    EXPECT_NE(e.reason().find("54"), std::string::npos);
+  }
+  o.openpose_json.clear();
+  write_file(d / "det.json", "[{\"bbox\": [10, 20, 50], \"class\": \"chair\"}]");
+  o.detections_json = (d / "det.json").string();
+  try {
+    import_observations(o, d.string(), nullptr);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path(), "/0/bbox");
+  }
+  write_file(d / "det.json", "[{\"bbox\": [10, 20, 50, 80], \"class\": \"Couch\"}, {\"bbox\": [1, 2, 3, 4], \"class\": \"spaceship\"}]");
+  rep = {};
+  const Scene u = import_observations(o, d.string(), &rep);
+  ASSERT_EQ(u.objects.size(), 2u);
+  EXPECT_EQ(u.objects[0].label, "sofa");  // an alias mapped onto the table
+  EXPECT_EQ(u.objects[1].label, "spaceship");
+  EXPECT_EQ(u.objects[1].category, CategoryTable::builtin().unknown_index());
+  bool unknown_warned = false;
+  for (const std::string& w : rep.warnings) unknown_warned = unknown_warned || w.find("spaceship") != std::string::npos;
+  EXPECT_TRUE(unknown_warned);
+  fs::remove_all(d);
+}
+
+TEST(Adapters, ImageSizeFromPngHeader) {
+  const fs::path d = temp_dir();
+  const unsigned char png[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                               0, 0, 0x02, 0x80, 0, 0, 0x01, 0xE0, 8, 2};
+  write_file(d / "x.png", std::string(reinterpret_cast<const char*>(png), sizeof png));
+  int w = 0, h = 0;
+  std::string err;
+  ASSERT_TRUE(read_image_size((d / "x.png").string(), &w, &h, &err)) << err;
+  EXPECT_EQ(w, 640);
+  EXPECT_EQ(h, 480);
+  EXPECT_FALSE(read_image_size((d / "missing.png").string(), &w, &h, &err));
+  fs::remove_all(d);
+}
+
+TEST(Adapters, Total3dFolderAndInputKinds) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = testing::shared_dir() / "data/total3d-demo/1";
+  EXPECT_EQ(detect_input_kind(dir.string()), InputKind::kTotal3dFolder);
+  EXPECT_EQ(detect_input_kind((dir / "detections.json").string()), InputKind::kTotal3dDetections);
+  EXPECT_EQ(detect_input_kind((testing::shared_dir() / "data/coco-keypoints/test_coco.json").string()), InputKind::kCoco);
+  EXPECT_EQ(detect_input_kind((testing::shared_dir() / "data/sunrgbd-samples/label/000001.txt").string()),
+            InputKind::kSunrgbdLabel);
+  ImportOptions o;
+  o.total3d_dir = dir.string();
+  const Scene s = import_observations(o, "", nullptr);
+  EXPECT_EQ(s.image->width, 730);
+  EXPECT_EQ(s.image->height, 530);
+  EXPECT_DOUBLE_EQ(s.camera.K(0, 0), 529.5);
+  EXPECT_EQ(s.objects.size(), 18u);
+  EXPECT_FALSE(s.has_rotation);
+}
+
+TEST(Adapters, CocoPeopleAndImageChoice) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = testing::shared_dir() / "data/coco-keypoints";
+  ImportOptions o;
+  o.coco_json = (dir / "test_coco.json").string();
+  EXPECT_THROW(import_observations(o, "", nullptr), InputError);  // four images, none chosen
+  o.image = (dir / "000000000785.jpg").string();  // chosen by file name
+  ImportReport rep;
+  const Scene s = import_observations(o, "", &rep);
+  EXPECT_EQ(s.image->width, 640);
+  EXPECT_EQ(s.image->height, 425);
+  ASSERT_GE(s.humans.size(), 1u);
+  EXPECT_EQ(*s.humans[0].keypoint_layout, KeypointLayout::kCoco17);
+  ImportOptions r;
+  r.coco_json = (dir / "test_coco_det_AP_H_56.json").string();
+  r.coco_image_id = 785;
+  r.image = o.image;
+  rep = {};
+  const Scene boxes = import_observations(r, "", &rep);
+  EXPECT_TRUE(boxes.humans.empty());  // person boxes without keypoints are no people
+  EXPECT_FALSE(rep.warnings.empty());
+}
+
+// The SUN RGB-D figure: from the label files' 2D boxes and K alone.
+TEST(RealData, SunrgbdCameraAndObjects) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = testing::shared_dir() / "data/sunrgbd-samples";
+  double sum_pitch = 0, sum_roll = 0, sum_iou = 0;
+  int frames = 0, objects = 0;
+  std::printf("[SUN RGB-D samples, 2D boxes and K only]\n");
+  for (const char* id : {"000001", "000002", "000003", "000004"}) {
+    ImportOptions o;
+    o.sunrgbd_calib = (dir / "calib" / (std::string(id) + ".txt")).string();
+    o.sunrgbd_label = (dir / "label" / (std::string(id) + ".txt")).string();
+    o.image = (dir / "image" / (std::string(id) + ".jpg")).string();
+    const Scene obs = import_observations(o, "", nullptr);
+    const Scene truth = import_sunrgbd_truth(o.sunrgbd_calib, o.sunrgbd_label, o);
+    ASSERT_FALSE(obs.has_rotation);
+    // The truth as read projects onto its own 2D labels (they were drawn separately).
+    double label_iou = 0;
+    for (const SceneObject& t : truth.objects) {
+      Rect2 rect;
+      ASSERT_TRUE(projected_rect(*t.box3d, truth.camera, truth.image->width, truth.image->height, &rect));
+      label_iou += rect_iou(rect, *t.bbox2d);
+    }
+    EXPECT_GT(label_iou / truth.objects.size(), 0.5) << id;
+    const InitResult r = init_scene(obs, variant());
+    double tp, tr, ep, er;
+    true_angles(truth, &tp, &tr);
+    pitch_roll_from_cam_from_world(r.scene.camera.cam_from_world, &ep, &er);
+    double iou = 0;
+    for (size_t i = 0; i < truth.objects.size(); ++i) iou += iou3d(*r.scene.objects[i].box3d, *truth.objects[i].box3d);
+    std::printf("  %s: pitch %6.2f deg (true %6.2f), roll %6.2f deg (true %6.2f), height %.2f m, mean 3D IoU %.3f over %zu\n",
+                id, ep / kDeg, tp / kDeg, er / kDeg, tr / kDeg, r.report.camera.height_m, iou / truth.objects.size(),
+                truth.objects.size());
+    sum_pitch += std::abs(ep - tp) / kDeg;
+    sum_roll += std::abs(er - tr) / kDeg;
+    sum_iou += iou;
+    objects += static_cast<int>(truth.objects.size());
+    ++frames;
+  }
+  std::printf("  mean |pitch error| %.2f deg, mean |roll error| %.2f deg, mean 3D IoU %.3f (%d objects)\n",
+              sum_pitch / frames, sum_roll / frames, sum_iou / objects, objects);
+  EXPECT_LT(sum_pitch / frames, 10.0);
+}
+
+// The Total3D figure: results a person would accept.
+TEST(RealData, Total3dDemoIsPlausible) {
+  HOLISTIC_REQUIRE_SHARED();
+  std::printf("[Total3D demo, run = init + infer]\n");
+  for (int k = 1; k <= 3; ++k) {
+    ImportOptions o;
+    o.total3d_dir = (testing::shared_dir() / "data/total3d-demo" / std::to_string(k)).string();
+    const Scene obs = import_observations(o, "", nullptr);
+    const RunResult r = init_and_infer(obs, variant(), InferOptions{});
+    for (const auto* sp : {&r.initial, &r.scene}) {
+      const Scene& s = *sp;
+      const YawBox& room = *s.layout;
+      double iou = 0, worst_gap = 0, outside = 0;
+      int supported = 0;
+      for (const SceneObject& obj : s.objects) {
+        Rect2 rect;
+        projected_rect(*obj.box3d, s.camera, s.image->width, s.image->height, &rect);
+        iou += rect_iou(rect, *obj.bbox2d);
+        outside += volume_outside(*obj.box3d, room);
+        for (const SupportRelation& rel : s.support) {
+          if (rel.child != obj.id) continue;
+          ++supported;
+          double under = room.bottom_z();
+          if (rel.parent != "floor" && rel.parent != "wall") under = s.objects[s.find_object(rel.parent)].box3d->top_z();
+          if (rel.parent != "wall") worst_gap = std::max(worst_gap, std::abs(obj.box3d->bottom_z() - under));
+        }
+      }
+      const int n = static_cast<int>(s.objects.size());
+      std::printf("  %d %s: %d objects, %d with a supporter, worst gap to it %.3f m, volume outside the room "
+                  "%.4f m^3, mean 2D IoU %.3f\n",
+                  k, sp == &r.initial ? "init" : "run ", n, supported, worst_gap, outside, iou / n);
+      EXPECT_EQ(supported, n);
+      // Init rests every box on its parent; inference trades a few centimetres of it
+      // (support is weighed per metre) against the other terms.
+      EXPECT_LT(worst_gap, sp == &r.initial ? 1e-6 : 0.15);
+      EXPECT_LT(outside, 0.01);
+      EXPECT_GT(iou / n, 0.8);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace holistic
