@@ -101,6 +101,47 @@ TEST(CollisionTerm, ContainersAndInteractingPairsAreExempt) {
   EXPECT_NEAR(term.pair_volume(StateView(s.S), 0, 1), 0.4 * 0.4 * 0.4, 1e-12);
 }
 
+// The neighbour searches (a scan of stored bounds in small rooms, the grid in large
+// ones, the sweep in value()) against every pair, on the state and on moved views.
+TEST(CollisionTerm, NeighbourSearchesFindEveryOverlappingPair) {
+  for (const int objects : {6, 20, 60, 120}) {
+    Problem P;
+    SceneState S;
+    random_problem(objects, 4, 40 + objects, &P, &S);
+    CollisionTerm term;
+    term.bind(P, S);
+    const int n = P.num_objects() + P.num_humans();
+    auto all_pairs_local = [&](const StateView& v, int e) {
+      double sum = term.outside_volume(v, e);
+      for (int o = 0; o < n; ++o) sum += o == e ? 0.0 : term.pair_volume(v, e, o);
+      return sum;
+    };
+    Rng rng(objects);
+    NodeValue value;
+    int overlapping = 0;
+    for (int m = 0; m < 400; ++m) {
+      const NodeId node = kFirstObjectNode + rng.index(n);
+      const int e = P.is_object_node(node) ? P.object_index(node) : P.num_objects() + P.human_index(node);
+      testing::random_value(P, S, node, rng, &value);
+      const StateView before(S), after(S, P, node, value);
+      ASSERT_NEAR(term.local(before, node), all_pairs_local(before, e), 1e-9) << objects << " " << m;
+      ASSERT_NEAR(term.local(after, node), all_pairs_local(after, e), 1e-9) << objects << " " << m;
+      overlapping += all_pairs_local(after, e) > term.outside_volume(after, e);
+      double all = 0.0;
+      for (int a = 0; a < n; ++a) {
+        all += term.outside_volume(before, a);
+        for (int b = a + 1; b < n; ++b) all += term.pair_volume(before, a, b);
+      }
+      ASSERT_NEAR(term.value(before), all, 1e-9 * std::max(1.0, all)) << objects << " " << m;
+      if (m % 2) {
+        testing::store_value(P, node, value, &S);
+        term.commit(S, node);
+      }
+    }
+    EXPECT_GT(overlapping, 40) << objects;
+  }
+}
+
 TEST(HumanVolume, PartsCoverTheBodyAndSoleIsOnTheFloor) {
   Rng rng(3);
   HumanPose p = testing::random_pose(rng, Vec3(0, 3, -0.45), false);
@@ -161,7 +202,7 @@ TEST(HoiPriors, HandComputedGaussianEnergy) {
   EXPECT_NEAR(again[kSit].energy(Vec3(0.1, 0.1, -0.1)), HoiPriors::builtin()[kSit].energy(Vec3(0.1, 0.1, -0.1)), 1e-12);
 }
 
-TEST(Object2dTerm, PerfectFitScoresZeroAndBehindTheCameraScoresOne) {
+TEST(Object2dTerm, PerfectFitScoresZeroAndBehindTheCameraScoresTwo) {
   TwoObjects s;
   ConvexPolygon hull;
   projected_hull(s.S.objects[0], s.S.camera.camera, &hull);
@@ -171,7 +212,7 @@ TEST(Object2dTerm, PerfectFitScoresZeroAndBehindTheCameraScoresOne) {
   Object2dTerm rect_term;  // the default: the hull's bounding rectangle
   rect_term.bind(s.P, s.S);
   EXPECT_NEAR(rect_term.local(StateView(s.S), s.P.object_node(0)), 0.0, 1e-12);
-  EXPECT_EQ(rect_term.local(StateView(s.S), s.P.object_node(1)), 1.0);
+  EXPECT_EQ(rect_term.local(StateView(s.S), s.P.object_node(1)), 2.0);  // 1 - GIoU at worst
   Object2dTerm hull_term(Object2dShape::kHull);
   hull_term.bind(s.P, s.S);
   // A box's hull is not its bounding rectangle; the IoU of the two is their area ratio.
@@ -254,6 +295,30 @@ TEST(EnergyModel, LocalEvaluationAllocatesNothing) {
   }
   EXPECT_EQ(g_allocs.load(), before);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// local() of the bound state reuses factor values until commit(); a copy of the state (a
+// different object, never cached) must give the very same numbers after any sequence of
+// committed moves.
+TEST(EnergyModel, CachedLocalOfTheBoundStateEqualsAFreshEvaluation) {
+  Problem P;
+  SceneState S;
+  random_problem(12, 3, 5, &P, &S);
+  EnergyModel model;
+  model.bind(P, S);
+  Rng rng(9);
+  NodeValue v;
+  for (int m = 0; m < 1500; ++m) {
+    for (NodeId k = 0; k < P.num_nodes(); k += 1 + m % 3) model.local(StateView(S), k);
+    const NodeId node = rng.index(P.num_nodes());
+    testing::random_value(P, S, node, rng, &v);
+    testing::store_value(P, node, v, &S);
+    model.commit(S, node);
+    const SceneState copy = S;
+    for (NodeId k = 0; k < P.num_nodes(); ++k) {
+      ASSERT_EQ(model.local(StateView(S), k), model.local(StateView(copy), k)) << m << " " << k;
+    }
+  }
 }
 
 TEST(EnergyWeights, ValidateRejectsNegativeAndNaN) {

@@ -274,12 +274,7 @@ TEST(Bench, FullModelBeatsItsInitialStateOnTables1And2) {
   EXPECT_GT(full.iou3d.value(), init.iou3d.value());
   EXPECT_LT(full.pose2d_px.value(), init.pose2d_px.value());
   EXPECT_LT(full.pose3d_m.value(), init.pose3d_m.value());
-  // Known engine defect (docs/benchmark.md, "Depth"): objects on furniture whose centre
-  // starts below their supporter's top are never offered that supporter, fall to the
-  // floor and double their depth error, so depth gets worse. Strict: when the engine is
-  // fixed this fails, and the check becomes EXPECT_LT like the others.
-  EXPECT_GT(full.depth_m.value(), init.depth_m.value())
-      << "depth now improves: the support-candidate defect is fixed; make this EXPECT_LT";
+  EXPECT_LT(full.depth_m.value(), init.depth_m.value());
 }
 
 TEST(Bench, InteractionsHelpInteractedObjectsAndInteractingPeople) {

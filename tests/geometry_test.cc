@@ -377,6 +377,87 @@ TEST(Box, IntersectionVolumeMonteCarlo) {
   }
 }
 
+// The box overlap routines take shortcuts (rectangle-in-frame clipping, separating
+// axes, containment without clipping); the general polygon clip of the two footprints is
+// the reference they must match.
+double reference_footprint_area(const YawBox& a, const YawBox& b) {
+  return convex_intersection_area(a.footprint(), b.footprint());
+}
+
+double reference_z_overlap(const YawBox& a, const YawBox& b) {
+  return std::max(0.0, std::min(a.top_z(), b.top_z()) - std::max(a.bottom_z(), b.bottom_z()));
+}
+
+// A box near the walls, the floor or the ceiling of `room` (the sampler's slow case: boxes
+// flush against a wall or the floor, moved a little across it), mostly turned by a
+// multiple of 90 degrees from the room plus a little.
+YawBox box_near_room_faces(const YawBox& room, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1), s(0.05, 1.5), face(0, 4);
+  std::uniform_int_distribution<int> quarter(0, 3);
+  YawBox b;
+  b.size = Vec3(s(rng), s(rng), s(rng));
+  b.yaw = room.yaw + kPi / 2 * quarter(rng) + (u(rng) < 0 ? 0.0 : 0.2 * u(rng));
+  const double hx = 0.5 * room.size.x(), hy = 0.5 * room.size.y();
+  double lx = hx * u(rng), ly = hy * u(rng);
+  const int f = static_cast<int>(face(rng));
+  if (f == 0) lx = (u(rng) < 0 ? -1 : 1) * (hx + 0.4 * u(rng));
+  if (f == 1) ly = (u(rng) < 0 ? -1 : 1) * (hy + 0.4 * u(rng));
+  const double c = std::cos(room.yaw), sn = std::sin(room.yaw);
+  b.center = room.center + Vec3(c * lx - sn * ly, sn * lx + c * ly, 0.5 * room.size.z() * u(rng));
+  if (f == 2) b.center.z() = room.bottom_z() + 0.5 * b.size.z() + 0.1 * u(rng);
+  return b;
+}
+
+TEST(Box, FastOverlapsMatchTheGeneralClip) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int partly_outside = 0, straddling_pairs = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const YawBox room{Vec3(u(rng), 3 + u(rng), 0.5 * u(rng)), Vec3(4 + u(rng), 5 + u(rng), 2.8),
+                      t % 3 == 0 ? 0.0 : 0.5 * u(rng)};
+    YawBox a = t % 2 ? random_box(rng) : box_near_room_faces(room, rng);
+    YawBox b = random_box(rng);
+    if (t % 4 == 0) b = box_near_room_faces(room, rng);
+    if (t % 5 == 0) b.yaw = a.yaw + kPi / 2 * (t % 3);  // aligned or turned by 90 degrees
+    if (t % 7 == 0) b.center = a.center + 0.3 * (b.center - a.center);  // nested or deep
+    const double area = reference_footprint_area(a, b);
+    const double tol = 1e-9 * std::max(1.0, a.volume() + b.volume());
+    ASSERT_NEAR(footprint_intersection_area(a, b), area, tol) << t;
+    ASSERT_NEAR(footprint_intersection_area(b, a), area, tol) << t;
+    ASSERT_NEAR(intersection_volume(a, b), reference_z_overlap(a, b) * area, tol) << t;
+    straddling_pairs += area > 0 && area < std::min(a.size.x() * a.size.y(), b.size.x() * b.size.y()) - 1e-6;
+
+    const double room_area = reference_footprint_area(a, room);
+    const double outside = std::max(0.0, a.volume() - reference_z_overlap(a, room) * room_area);
+    ASSERT_NEAR(volume_outside(a, room), outside, 1e-9 * std::max(1.0, a.volume())) << t;
+    partly_outside += outside > 1e-6 && outside < a.volume() - 1e-6;
+    const double child_area = a.size.x() * a.size.y();
+    ASSERT_NEAR(xy_overlap_ratio(a, b), std::clamp(area / child_area, 0.0, 1.0), 1e-9) << t;
+    ASSERT_NEAR(xy_overlap_ratio(a, room), std::clamp(room_area / child_area, 0.0, 1.0), 1e-9) << t;
+  }
+  EXPECT_GT(partly_outside, 2000);   // the clipping path, not only the shortcuts
+  EXPECT_GT(straddling_pairs, 2000);
+}
+
+TEST(Box, FastOverlapsOnDegenerateBoxes) {
+  const YawBox room{Vec3(0, 0, 1.5), Vec3(4, 5, 3), 0.3};
+  const YawBox flat{Vec3(1.9, 0, 1), Vec3(0, 1, 1), 0.7};
+  EXPECT_EQ(footprint_intersection_area(flat, room), 0.0);
+  EXPECT_EQ(xy_overlap_ratio(flat, room), 0.0);
+  EXPECT_EQ(volume_outside(flat, room), 0.0);
+  // A negative size describes the same rectangle (the footprint turns clockwise).
+  const YawBox a{Vec3(1.8, 0.2, 1), Vec3(1, 1.2, 1), 0.5};
+  YawBox neg = a;
+  neg.size.x() = -1;
+  EXPECT_NEAR(footprint_intersection_area(neg, room), footprint_intersection_area(a, room), 1e-12);
+  EXPECT_NEAR(footprint_intersection_area(neg, room), reference_footprint_area(a, room), 1e-12);
+  // Exactly touching: zero overlap, nothing outside.
+  const YawBox left{Vec3(-1, 0, 0), Vec3(2, 2, 2), 0}, right{Vec3(1, 0, 0), Vec3(2, 2, 2), 0.0};
+  EXPECT_EQ(intersection_volume(left, right), 0.0);
+  const YawBox flush{Vec3(1.5, 0, 0.5), Vec3(1, 1, 1), 0}, box_room{Vec3(0, 0, 1.5), Vec3(4, 5, 3), 0};
+  EXPECT_EQ(volume_outside(flush, box_room), 0.0);
+}
+
 // ---------------------------------------------------------------- camera
 
 TEST(Camera, LevelCameraAndPitch) {
@@ -419,6 +500,23 @@ TEST(Camera, PitchRollRoundTripAndIsRotation) {
   EXPECT_TRUE(is_rotation(Mat3::Identity()));
   EXPECT_FALSE(is_rotation(Mat3::Zero()));
   EXPECT_FALSE(is_rotation(Mat3::Constant(std::nan(""))));
+}
+
+// The written-out product the projections use, against Eigen's (bit for bit on x86-64
+// with Eigen 3.4; anywhere, within rounding).
+TEST(Camera, WrittenOutProductMatchesEigen) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-10, 10);
+  int same_bits = 0;
+  for (int t = 0; t < 10000; ++t) {
+    Mat3 m;
+    for (int i = 0; i < 9; ++i) m(i) = u(rng);
+    const Vec3 v(u(rng), u(rng), u(rng));
+    const Vec3 e = m * v, w = mul3(m, v);
+    ASSERT_LE((e - w).norm(), 1e-12 * (m.norm() * v.norm())) << t;
+    same_bits += e == w;
+  }
+  std::cout << "mul3 equals Eigen's product bit for bit in " << same_bits << " of 10000\n";
 }
 
 TEST(Camera, ProjectUnprojectRoundTrip) {

@@ -97,6 +97,90 @@ TEST(Relations, SupportChoosesTheDeskForTheLaptopAndTheFloorForChairs) {
   }
 }
 
+// The slide scales a node about the camera: its image does not move.
+TEST(Moves, SlideKeepsTheProjection) {
+  Problem P;
+  SceneState S;
+  testing::random_problem(5, 2, 7, &P, &S);
+  const Camera& cam = S.camera.camera;
+  for (NodeId n : P.movable) {
+    Move m;
+    m.node = n;
+    m.dynamic = Dynamic::kSlide;
+    m.step = 0.3;
+    NodeValue v;
+    load_node(S, P, n, &v);
+    const NodeValue start = v;
+    apply_move(P, m, +1.0, &v);
+    if (P.is_object_node(n)) {
+      EXPECT_NEAR(v.box.center.norm(), std::exp(0.3) * start.box.center.norm(), 1e-9);
+      const auto a = start.box.corners(), b = v.box.corners();
+      for (int k = 0; k < 8; ++k) {
+        Vec2 pa, pb;
+        if (!cam.project(a[k], &pa) || !cam.project(b[k], &pb)) continue;
+        EXPECT_LT((pa - pb).norm(), 1e-7);
+      }
+    } else {
+      for (int j = 0; j < kNumJoints; ++j) {
+        Vec2 pa, pb;
+        if (!cam.project(start.human.joints[j], &pa) || !cam.project(v.human.joints[j], &pb)) continue;
+        EXPECT_LT((pa - pb).norm(), 1e-7);
+      }
+    }
+  }
+}
+
+// A laptop whose rough depth puts it about half as far from the camera, over 0.3 m above the desk,
+// is offered the desk where a slide would rest it, chooses it over the
+// floor, and settling slides it onto the desk without moving its image.
+TEST(Relations, SupportIsChosenAlongTheRayAndSettled) {
+  const Scene truth = make_office_scene();
+  ConvertedScene c = to_problem(truth, CategoryTable::builtin());
+  const int laptop = truth.find_object("laptop1"), desk = truth.find_object("desk1");
+  ASSERT_GE(laptop, 0);
+  ASSERT_GE(desk, 0);
+  YawBox& box = c.state.objects[laptop];
+  const YawBox true_box = box;
+  const double k = 0.52;
+  box = slid(box, k);
+  EXPECT_GT(box.bottom_z() - true_box.bottom_z(), 0.3);
+  EXPECT_NEAR(slide_factor_to(box, true_box.bottom_z()), 1.0 / k, 1e-12);
+  c.problem.support.clear();
+  c.problem.hoi.clear();
+  InferOptions options;
+  choose_support(c.state, options, CategoryTable::builtin(), &c.problem);
+  bool on_desk = false;
+  for (const SupportEdge& e : c.problem.support)
+    if (e.child == c.problem.object_node(laptop))
+      on_desk = e.parent == ParentKind::kObject && e.parent_object == desk;
+  ASSERT_TRUE(on_desk);
+  EnergyModel model(options.weights);
+  model.bind(c.problem, c.state);
+  const double before = model.total(StateView(c.state));
+  EXPECT_GE(settle_on_supports(c.problem, options, model, &c.state), 1);
+  EXPECT_LT(model.total(StateView(c.state)), before);
+  EXPECT_LT((c.state.objects[laptop].center - true_box.center).norm(), 1e-9);
+}
+
+// Two boxes each resting on the other from different slides would be a support cycle;
+// one of them goes to the floor instead.
+TEST(Relations, SupportGraphStaysAcyclic) {
+  for (int seed = 1; seed <= 30; ++seed) {
+    const Scene init = perturb_scene(make_random_scene(12, 1, seed), {});
+    ConvertedScene c = to_problem(init, CategoryTable::builtin());
+    choose_support(c.state, InferOptions{}, CategoryTable::builtin(), &c.problem);
+    std::vector<int> parent(c.problem.num_objects(), -1);
+    for (const SupportEdge& e : c.problem.support)
+      if (c.problem.is_object_node(e.child) && e.parent == ParentKind::kObject)
+        parent[c.problem.object_index(e.child)] = e.parent_object;
+    for (int i = 0; i < c.problem.num_objects(); ++i) {
+      int node = i, steps = 0;
+      while (node >= 0 && steps <= c.problem.num_objects()) node = parent[node], ++steps;
+      EXPECT_LT(node, 0) << "support cycle through object " << i << " (seed " << seed << ")";
+    }
+  }
+}
+
 TEST(Relations, Phase2BindsTheSitterToTheChairUnderItNotTheFartherOne) {
   const Scene truth = make_office_scene();  // chair1 under h1, chair2 1.5 m away
   PerturbOptions p;

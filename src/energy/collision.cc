@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 namespace {
 
 constexpr int kMaxCellsPerSide = 64;
+constexpr double kMinCellM = 0.5;
+// Up to this many entities a neighbour query scans every stored bound instead of the grid.
+constexpr int kScanMaxEntities = 24;
 
 double parts_overlap(const HumanGeometry& h, const YawBox& box) {
   if (h.top_z <= box.bottom_z() || box.top_z() <= h.bottom_z) return 0.0;
@@ -36,20 +41,37 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
     }
   }
 
+  const StateView view(state);
+  scan_ = num_entities_ <= kScanMaxEntities;
+  stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
+  if (scan_) {
+    cells_.clear();
+    for (int e = 0; e < num_entities_; ++e) stored_bounds_[e] = entity_bounds(view, e);
+    return;
+  }
   // Grid over the room (plus a margin); entities outside it land in the border cells,
   // which keeps every overlap query correct.
-  const StateView view(state);
   const YawBox& L = state.layout;
   const double r = L.footprint_radius() + 1.0;
   origin_x_ = L.center.x() - r;
   origin_y_ = L.center.y() - r;
   const double span = 2.0 * r;
-  cell_m_ = std::max(0.5, span / kMaxCellsPerSide);
+  // Cells about as wide as the mean entity: a query then touches about four cells
+  // however large the room (much smaller cells only add empty cells to every query and
+  // copies of each entity to every cell it spans).
+  double mean_diameter = 0.0;
+  for (int e = 0; e < num_entities_; ++e) {
+    const Bounds b = entity_bounds(view, e);
+    if (std::isfinite(b.x1 - b.x0)) mean_diameter += (b.x1 - b.x0) / num_entities_;
+  }
+  cell_m_ = std::max({kMinCellM, span / kMaxCellsPerSide, mean_diameter});
+  inv_cell_m_ = 1.0 / cell_m_;
   nx_ = ny_ = std::clamp(static_cast<int>(std::ceil(span / cell_m_)), 1, kMaxCellsPerSide);
   cells_.assign(static_cast<size_t>(nx_) * ny_, {});
   for (auto& c : cells_) c.reserve(num_entities_);
-  stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
   stamp_.assign(num_entities_, 0);
+  sweep_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
+  sweep_order_.assign(num_entities_, 0);
   query_ = 0;
   for (int e = 0; e < num_entities_; ++e) insert(e, entity_bounds(view, e));
 }
@@ -69,8 +91,10 @@ CollisionTerm::Bounds CollisionTerm::entity_bounds(const StateView& view, int e)
 
 void CollisionTerm::cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* j1) const {
   auto cell = [&](double v, double o, int n) {
-    const double t = std::floor((v - o) / cell_m_);
-    if (!(t >= 0)) return 0;  // also catches NaN
+    // Truncation is the floor here, as negatives (and NaN) are sent to cell 0 first;
+    // std::floor is a library call on baseline x86-64.
+    const double t = (v - o) * inv_cell_m_;
+    if (!(t >= 0)) return 0;
     return t >= n - 1 ? n - 1 : static_cast<int>(t);
   };
   *i0 = cell(b.x0, origin_x_, nx_);
@@ -123,7 +147,8 @@ double CollisionTerm::outside_volume(const StateView& view, int e) const {
   const YawBox& room = view.layout();
   // The whole body well inside the room (the usual case): no part can be outside.
   if (h.bottom_z >= room.bottom_z() && h.top_z <= room.top_z()) {
-    const double c = std::cos(room.yaw), s = std::sin(room.yaw);
+    double c, s;
+    cached_sincos(room.yaw, &s, &c);
     const double dx = h.bound_center.x() - room.center.x(), dy = h.bound_center.y() - room.center.y();
     if (std::abs(c * dx + s * dy) + h.bound_radius <= 0.5 * room.size.x() &&
         std::abs(-s * dx + c * dy) + h.bound_radius <= 0.5 * room.size.y())
@@ -136,9 +161,34 @@ double CollisionTerm::outside_volume(const StateView& view, int e) const {
 
 double CollisionTerm::value(const StateView& view) const {
   double sum = 0.0;
-  for (int a = 0; a < num_entities_; ++a) {
-    sum += outside_volume(view, a);
-    for (int b = a + 1; b < num_entities_; ++b) sum += pair_volume(view, a, b);
+  for (int a = 0; a < num_entities_; ++a) sum += outside_volume(view, a);
+  // Large rooms: sort and sweep along x over the bounds of this view (the whole-scene
+  // move scores scaled copies of the state, so the stored bounds do not apply), instead
+  // of all n^2 / 2 pairs. Non-finite bounds (degenerate states) take the plain loop.
+  bool sweep = !scan_;
+  for (int e = 0; sweep && e < num_entities_; ++e) {
+    sweep_bounds_[e] = entity_bounds(view, e);
+    const Bounds& b = sweep_bounds_[e];
+    sweep = std::isfinite(b.x0) && std::isfinite(b.x1) && std::isfinite(b.y0) && std::isfinite(b.y1);
+    sweep_order_[e] = e;
+  }
+  if (!sweep) {
+    for (int a = 0; a < num_entities_; ++a)
+      for (int b = a + 1; b < num_entities_; ++b) sum += pair_volume(view, a, b);
+    return sum;
+  }
+  std::sort(sweep_order_.begin(), sweep_order_.end(), [&](int a, int b) {
+    return sweep_bounds_[a].x0 < sweep_bounds_[b].x0 || (sweep_bounds_[a].x0 == sweep_bounds_[b].x0 && a < b);
+  });
+  for (int i = 0; i < num_entities_; ++i) {
+    const int a = sweep_order_[i];
+    const Bounds& ba = sweep_bounds_[a];
+    for (int j = i + 1; j < num_entities_; ++j) {
+      const int b = sweep_order_[j];
+      const Bounds& bb = sweep_bounds_[b];
+      if (bb.x0 > ba.x1) break;  // this and every later one start right of a
+      if (bb.y0 <= ba.y1 && ba.y0 <= bb.y1) sum += pair_volume(view, std::min(a, b), std::max(a, b));
+    }
   }
   return sum;
 }
@@ -156,16 +206,31 @@ double CollisionTerm::local(const StateView& view, NodeId node) const {
   const int e = entity_of(node);
   if (e < 0) return 0.0;
   double sum = outside_volume(view, e);
+  const Bounds bounds = entity_bounds(view, e);
+  if (scan_) {
+    // A small room: one pass over the stored bounds (contiguous, a few compares each) is
+    // cheaper than walking grid cells, and finds the same overlapping neighbours.
+    for (int other = 0; other < num_entities_; ++other) {
+      const Bounds& o = stored_bounds_[other];
+      if (other != e && o.x0 <= bounds.x1 && bounds.x0 <= o.x1 && o.y0 <= bounds.y1 && bounds.y0 <= o.y1)
+        sum += pair_volume(view, e, other);
+    }
+    return sum;
+  }
   if (++query_ == 0) {  // wrapped: reset the stamps so none matches by accident
     std::fill(stamp_.begin(), stamp_.end(), 0);
     query_ = 1;
   }
   stamp_[e] = query_;
   int i0, j0, i1, j1;
-  cell_range(entity_bounds(view, e), &i0, &j0, &i1, &j1);
+  cell_range(bounds, &i0, &j0, &i1, &j1);
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
       for (int other : cells_[static_cast<size_t>(j) * nx_ + i]) {
+        // Cell-mates whose bounds miss the query's are dropped before the de-duplication
+        // and the pair test (most of them, with cells as wide as an entity).
+        const Bounds& o = stored_bounds_[other];
+        if (!(o.x0 <= bounds.x1 && bounds.x0 <= o.x1 && o.y0 <= bounds.y1 && bounds.y0 <= o.y1)) continue;
         if (stamp_[other] == query_) continue;
         stamp_[other] = query_;
         sum += pair_volume(view, e, other);
@@ -178,6 +243,10 @@ double CollisionTerm::local(const StateView& view, NodeId node) const {
 void CollisionTerm::commit(const SceneState& state, NodeId node) {
   const int e = entity_of(node);
   if (e < 0) return;
+  if (scan_) {
+    stored_bounds_[e] = entity_bounds(StateView(state), e);
+    return;
+  }
   remove(e);
   insert(e, entity_bounds(StateView(state), e));
 }

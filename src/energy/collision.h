@@ -5,8 +5,10 @@
 // A human's volume is its five body boxes (human_volume.h).
 //
 // local() finds the overlapping neighbours of the moved node through a uniform grid on
-// the floor plane, so its cost depends on the crowd around the node, not on the number
-// of objects in the room.
+// the floor plane (cells about as wide as the mean entity), so its cost depends on the
+// crowd around the node, not on the number of objects in the room; rooms of a few
+// entities scan the stored bounds instead. value() finds overlapping pairs by sorting
+// the bounds along x (a sweep), not by testing all of them.
 #pragma once
 
 #include <cstdint>
@@ -41,13 +43,16 @@ class CollisionTerm final : public EnergyTerm {
   const Problem* problem_ = nullptr;
   int num_entities_ = 0;
   std::vector<std::uint8_t> exempt_;  // num_entities^2: 1 when the pair is not penalised
+  bool scan_ = false;  // few entities: queries scan stored_bounds_, no grid is kept
   // Grid over the floor plane.
-  double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0;
+  double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0, inv_cell_m_ = 1.0;
   int nx_ = 1, ny_ = 1;
   std::vector<std::vector<int>> cells_;      // entity ids per cell, capacity reserved
   std::vector<Bounds> stored_bounds_;        // bounds each entity was inserted with
   mutable std::vector<std::uint32_t> stamp_; // de-duplicates neighbours across cells
   mutable std::uint32_t query_ = 0;
+  mutable std::vector<Bounds> sweep_bounds_;  // value()'s scratch, sized in bind()
+  mutable std::vector<int> sweep_order_;
 };
 
 }  // namespace holistic

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 namespace {
 
@@ -32,7 +34,9 @@ void HumanGeometry::update() {
   joints = pose.joints_in_world();
   const double s = pose.scale;
   const double rt = kTorsoRadiusM * s, rl = kLimbRadiusM * s;
-  const double cy = std::cos(pose.yaw), sy = std::sin(pose.yaw);
+  // Memoised: most moves of a person (translations, scaling) keep the yaw.
+  double cy, sy;
+  cached_sincos(pose.yaw, &sy, &cy);
   parts[0] = part_box(pose, cy, sy, {kPelvis, kRightHip, kLeftHip, kSpine, kThorax, kNeck, kHeadTop,
                              kLeftShoulder, kRightShoulder},
                       rt, 0.05 * s, kSeatDropM * s, 0.0);

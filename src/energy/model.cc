@@ -42,6 +42,7 @@ bool EnergyWeights::validate(std::string* error) const {
 
 EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors, Object2dShape shape)
     : weights_(weights) {
+  for (int t = 0; t < kNumTerms; ++t) weight_of_[t] = weights_[t];
   terms_[kSupport] = std::make_unique<SupportTerm>();
   terms_[kCollision] = std::make_unique<CollisionTerm>();
   terms_[kHoi] = std::make_unique<HoiTerm>(priors);
@@ -52,7 +53,10 @@ EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors, 
 }
 
 void EnergyModel::bind(const Problem& problem, const SceneState& state) {
-  for (auto& t : terms_) t->bind(problem, state);
+  for (auto& t : terms_) {
+    t->bind(problem, state);
+    if (auto* f = dynamic_cast<FactorTerm*>(t.get())) f->track_state(&state);
+  }
   const int n = problem.num_nodes();
   node_terms_.assign(n, {});
   node_term_count_.assign(n, 0);
@@ -80,7 +84,7 @@ double EnergyModel::local(const StateView& view, NodeId node) const {
   const int count = node_term_count_[node];
   for (int k = 0; k < count; ++k) {
     const int t = node_terms_[node][k];
-    sum += weights_[t] * terms_[t]->local(view, node);
+    sum += weight_of_[t] * terms_[t]->local(view, node);
   }
   return sum;
 }

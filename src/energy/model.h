@@ -19,7 +19,10 @@ enum TermId : int { kSupport = 0, kCollision, kHoi, kObjects2d, kHumans2d, kPrio
 std::string_view term_name(int term);
 
 // Balancing factors. Units: support per (1 + metre), collision per m^3, hoi per nat,
-// objects_2d per (1 - IoU), humans_2d per pixel, prior per nat.
+// objects_2d per (1 - GIoU), humans_2d per pixel, prior per nat. objects_2d stays at 4
+// though 8 fits amodal synthetic boxes better (depth 0.235 -> 0.232 m): a real
+// detector's box of a table behind chairs stops above its hidden legs, and at 8 the fit
+// to it lifts the table off the floor (0.28 m on Total3D demo 2).
 struct EnergyWeights {
   double support = 2.0;
   double collision = 20.0;
@@ -61,6 +64,7 @@ class EnergyModel {
 
  private:
   EnergyWeights weights_;
+  std::array<double, kNumTerms> weight_of_{};  // weights_ by term id, without the switch
   std::array<std::unique_ptr<EnergyTerm>, kNumTerms> terms_;
   std::array<bool, kNumTerms> enabled_{};
   // node -> enabled terms reading it, as a fixed array per node.

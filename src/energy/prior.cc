@@ -1,6 +1,7 @@
 #include "energy/prior.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace holistic {
 
@@ -10,6 +11,21 @@ double PriorTerm::size_energy(const Vec3& size, const Vec3& mean, const Vec3& st
   const double straight = sq((size.x() - mean.x()) / std.x()) + sq((size.y() - mean.y()) / std.y());
   const double turned = sq((size.y() - mean.x()) / std.x()) + sq((size.x() - mean.y()) / std.y());
   return 0.5 * (z + std::min(straight, turned));
+}
+
+double PriorTerm::wall_energy(const YawBox& layout, const YawBox& observed, double std_m) {
+  const double c = std::cos(observed.yaw), s = std::sin(observed.yaw);
+  double e = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Vec2 dir = axis == 0 ? Vec2(c, s) : Vec2(-s, c);
+    const double at = dir.dot(layout.center.head<2>()), at_obs = dir.dot(observed.center.head<2>());
+    const double half = 0.5 * layout.size[axis], half_obs = 0.5 * observed.size[axis];
+    for (double sign : {1.0, -1.0}) {
+      const double z = ((at + sign * half) - (at_obs + sign * half_obs)) / std_m;
+      e += 0.5 * z * z;
+    }
+  }
+  return e;
 }
 
 void PriorTerm::bind(const Problem& problem, const SceneState&) {
@@ -23,11 +39,19 @@ void PriorTerm::bind(const Problem& problem, const SceneState&) {
 
 double PriorTerm::factor_value(int f, const StateView& view) const {
   auto sq = [](double x) { return x * x; };
-  if (f == 0) return 0.5 * sq((-view.floor_z() - kCameraHeightMeanM) / kCameraHeightStdM);
+  if (f == 0) {
+    const double camera = 0.5 * sq((-view.floor_z() - kCameraHeightMeanM) / kCameraHeightStdM);
+    if (!problem_->has_layout_observation || !(problem_->layout_wall_std_m > 0)) return camera;
+    return camera + wall_energy(view.layout(), problem_->layout_observed, problem_->layout_wall_std_m);
+  }
   const int i = f - 1;
   if (i < problem_->num_objects()) {
     const ObjectObservation& o = problem_->objects[i];
-    return size_energy(view.object(i).size, o.size_mean_m, o.size_std_m);
+    const YawBox& b = view.object(i);
+    double e = size_energy(b.size, o.size_mean_m, o.size_std_m);
+    const double s = problem_->yaw_init_std_rad;
+    if (s > 0 && std::isfinite(o.yaw_init_rad)) e += (1.0 - std::cos(4.0 * (b.yaw - o.yaw_init_rad))) / (16.0 * s * s);
+    return e;
   }
   const int j = i - problem_->num_objects();
   return 0.5 * sq((view.human(j).pose.scale - 1.0) / kHumanScaleStd);

@@ -2,9 +2,16 @@
 // (scaling a box and moving it along its viewing ray leave its projection unchanged):
 //   objects: 0.5 * sum_k ((size_k - mean_k) / std_k)^2 from the category table, taking
 //            the better of the two width/depth assignments (a box turned 90 degrees);
+//            plus, when the object has an initial yaw, (1 - cos(4 (yaw - yaw0))) / (16 s^2),
+//            s = problem.yaw_init_std_rad: 0.5 ((yaw - yaw0) / s)^2 for small turns, and
+//            periodic in 90 degrees, as a box turned a quarter with its width and depth
+//            swapped is the same box;
 //   humans:  0.5 * ((scale - 1) / kHumanScaleStd)^2;
 //   camera:  0.5 * ((height - kCameraHeightMeanM) / kCameraHeightStdM)^2 on the layout
-//            node, height = -floor z.
+//            node, height = -floor z;
+//   walls:   0.5 * sum_walls ((offset - observed offset) / problem.layout_wall_std_m)^2
+//            when the problem has a layout observation, offsets along the observed
+//            room's axes.
 #pragma once
 
 #include "energy/term.h"
@@ -21,6 +28,8 @@ class PriorTerm final : public FactorTerm {
   void bind(const Problem& problem, const SceneState& state) override;
 
   static double size_energy(const Vec3& size, const Vec3& mean, const Vec3& std);
+  // The walls part: `layout` against `observed`, both world frame.
+  static double wall_energy(const YawBox& layout, const YawBox& observed, double std_m);
 
  protected:
   double factor_value(int f, const StateView& view) const override;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct ObjectObservation {
   // Height of the seat surface as a fraction of the box height: below 1 for seats with a
   // backrest (chairs, sofas), whose box top is the backrest, not where one sits.
   double seat_height_fraction = 1.0;
+  // The yaw (rad) of the box inference started from, or NaN. A bounding box says little
+  // about yaw, so the prior term holds it near this estimate (Problem::yaw_init_std_rad).
+  double yaw_init_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct HumanObservation {
@@ -67,6 +71,14 @@ struct Problem {
   std::vector<HumanObservation> humans;
   std::vector<SupportEdge> support;
   std::vector<HoiEdge> hoi;
+  // The layout estimate inference starts from (from `holistic init`, a layout network or
+  // the input document), world frame, metres. The prior term keeps the walls near it:
+  // nothing in the image sees a wall, so without it walls random-walk outward.
+  bool has_layout_observation = false;
+  YawBox layout_observed;
+  double layout_wall_std_m = 0.3;  // how far (1 sigma) a wall may stray from it
+  double yaw_init_std_rad = 0.3;   // how far (1 sigma) an object's yaw may stray from
+                                   // ObjectObservation::yaw_init_rad (0: no such prior)
   // Object and human nodes the sampler may move (all of them unless a phase holds some
   // still); see reset_movable().
   std::vector<NodeId> movable;

@@ -13,9 +13,33 @@ double FactorTerm::value(const StateView& view) const {
 double FactorTerm::local(const StateView& view, NodeId node) const {
   if (node < 0 || node >= num_nodes_) return 0.0;
   double sum = 0.0;
+  // With no node replaced, the view shows its base state, whose layout it returns by
+  // reference: that identifies the tracked state.
+  if (tracked_ && view.moved() < 0 && &view.layout() == &tracked_->layout) {
+    for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) {
+      const int f = adjacency_[k];
+      if (!fresh_[f]) {
+        cached_[f] = factor_value(f, view);
+        fresh_[f] = 1;
+      }
+      sum += cached_[f];
+    }
+    return sum;
+  }
   for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k)
     sum += factor_value(adjacency_[k], view);
   return sum;
+}
+
+void FactorTerm::commit(const SceneState&, NodeId node) {
+  if (!tracked_ || node < 0 || node >= num_nodes_) return;
+  for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) fresh_[adjacency_[k]] = 0;
+}
+
+void FactorTerm::track_state(const SceneState* state) {
+  tracked_ = state;
+  cached_.assign(factor_nodes_.size(), 0.0);
+  fresh_.assign(factor_nodes_.size(), 0);
 }
 
 bool FactorTerm::reads(NodeId node) const {
@@ -23,6 +47,8 @@ bool FactorTerm::reads(NodeId node) const {
 }
 
 void FactorTerm::clear_factors(int num_nodes) {
+  // New factors: nothing cached is meaningful any more (EnergyModel::bind tracks again).
+  tracked_ = nullptr;
   factor_nodes_.clear();
   num_nodes_ = num_nodes;
   adjacency_start_.assign(num_nodes + 1, 0);

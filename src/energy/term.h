@@ -7,6 +7,7 @@
 // never allocates in value()/local(); an infeasible state scores +infinity.
 #pragma once
 
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -41,12 +42,22 @@ class EnergyTerm {
 
 // A term made of small factors, each reading at most three nodes (the GTSAM pattern):
 // subclasses add factors in bind() and score one factor in factor_value().
+//
+// Once told the state it is bound to (track_state(), which EnergyModel::bind does),
+// local() on a view of that very state, with no node replaced, reuses each factor's
+// value from its last such evaluation until commit() of one of the factor's nodes: the
+// sampler scores the current state of the moved node on every proposal, and most of
+// those factors have not changed since. The cache relies on the contract above (every
+// change of the bound state is committed, or the term rebound); value() never uses it.
 class FactorTerm : public EnergyTerm {
  public:
   double value(const StateView& view) const override;
   double local(const StateView& view, NodeId node) const override;
   bool reads(NodeId node) const override;
+  void commit(const SceneState& state, NodeId node) override;
   int num_factors() const { return static_cast<int>(factor_nodes_.size()); }
+  // The state whose local() values may be cached (nullptr: none); clears the cache.
+  void track_state(const SceneState* state);
 
  protected:
   // Score of factor f (its index in the order of add_factor calls).
@@ -63,6 +74,9 @@ class FactorTerm : public EnergyTerm {
   int num_nodes_ = 0;
   std::vector<int> adjacency_start_;  // CSR: factors of node k are
   std::vector<int> adjacency_;        //   adjacency_[start[k] .. start[k+1])
+  const SceneState* tracked_ = nullptr;
+  mutable std::vector<double> cached_;        // per factor, valid where fresh_ is 1
+  mutable std::vector<std::uint8_t> fresh_;
 };
 
 }  // namespace holistic

@@ -79,7 +79,11 @@ Scene truth_in(const Scene& result, const Scene& truth) {
 }
 
 double scene_energy(const Scene& scene, const InferOptions& options, TermValues* terms) {
-  const ConvertedScene c = to_problem(scene, CategoryTable::builtin());
+  ConvertedScene c = to_problem(scene, CategoryTable::builtin());
+  // The walls' and yaws' priors are about the state inference started from, which a
+  // lone document does not have; its own would score 0 for every scene alike.
+  c.problem.has_layout_observation = false;
+  c.problem.yaw_init_std_rad = 0;
   EnergyModel model(options.weights, HoiPriors::builtin(),
                     options.objects_2d_hull ? Object2dShape::kHull : Object2dShape::kRect);
   if (!options.use_physics) {

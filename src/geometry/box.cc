@@ -68,19 +68,134 @@ bool YawBox::contains(const Vec3& point_in_world) const {
          std::abs(d.z()) <= 0.5 * size.z() + kTol;
 }
 
+namespace {
+
+// A rectangle seen in the frame of another box (origin at that box's centre, x along its
+// yaw): centre c and half-axis vectors u (along the rectangle's own x) and v (its y). The
+// overlap routines below all reduce to "rectangle against the axis-aligned rectangle
+// [-hx, hx] x [-hy, hy]", which needs no general polygon clip: one transform per call,
+// extents from |u| + |v|, and only the container sides the rectangle actually crosses
+// are clipped (usually none or one for a box in a room).
+struct LocalRect {
+  double cx, cy, ux, uy, vx, vy;
+  double ex() const { return std::abs(ux) + std::abs(vx); }  // half extent along x
+  double ey() const { return std::abs(uy) + std::abs(vy); }
+};
+
+// cos and sin of b.yaw - a.yaw from the memoised sin/cos of each yaw: the difference
+// itself is a new angle for nearly every pair, which would miss the memo every time.
+inline void relative_sincos(const YawBox& a, const YawBox& b, double* sa, double* ca, double* sr,
+                            double* cr) {
+  double sb, cb;
+  cached_sincos(a.yaw, sa, ca);
+  cached_sincos(b.yaw, &sb, &cb);
+  *cr = cb * *ca + sb * *sa;
+  *sr = sb * *ca - cb * *sa;
+}
+
+LocalRect in_frame_of(const YawBox& b, const YawBox& a, double sa, double ca, double sr, double cr) {
+  const double dx = b.center.x() - a.center.x(), dy = b.center.y() - a.center.y();
+  const double hx = 0.5 * b.size.x(), hy = 0.5 * b.size.y();
+  return {ca * dx + sa * dy, -sa * dx + ca * dy, cr * hx, sr * hx, -sr * hy, cr * hy};
+}
+
+LocalRect in_frame_of(const YawBox& b, const YawBox& a) {
+  double sa, ca, sr, cr;
+  relative_sincos(a, b, &sa, &ca, &sr, &cr);
+  return in_frame_of(b, a, sa, ca, sr, cr);
+}
+
+// Written as "not outside" so that NaN coordinates count as inside, as the corner test
+// this replaces did.
+inline bool rect_within(const LocalRect& r, double hx, double hy) {
+  return !(std::abs(r.cx) + r.ex() > hx) && !(std::abs(r.cy) + r.ey() > hy);
+}
+
+// A polygon of at most kCap vertices as coordinate arrays (clipping a convex polygon by a
+// half-plane adds at most one vertex: 4 + 4 clips = 8; the rest is headroom for rounding).
+struct SmallPoly {
+  static constexpr int kCap = 16;
+  double x[kCap], y[kCap];
+  int n = 0;
+  void push(double px, double py) {
+    if (n < kCap) {
+      x[n] = px;
+      y[n] = py;
+      ++n;
+    }
+  }
+};
+
+// Keeps the part of `in` where sign * coordinate <= h (coordinate x for axis 0, y for 1):
+// Sutherland-Hodgman against one axis-aligned line, crossings interpolated as in
+// polygon.cc's clip_half_plane.
+void clip_axis(const SmallPoly& in, int axis, double sign, double h, SmallPoly* out) {
+  out->n = 0;
+  if (in.n == 0) return;
+  const double* coord = axis == 0 ? in.x : in.y;
+  int p = in.n - 1;
+  double sp = h - sign * coord[p];
+  for (int i = 0; i < in.n; ++i) {
+    const double sc = h - sign * coord[i];
+    if ((sc >= 0.0) != (sp >= 0.0)) {
+      const double t = sp / (sp - sc);
+      out->push(in.x[p] + t * (in.x[i] - in.x[p]), in.y[p] + t * (in.y[i] - in.y[p]));
+    }
+    if (sc >= 0.0) out->push(in.x[i], in.y[i]);
+    p = i;
+    sp = sc;
+  }
+}
+
+double small_poly_area(const SmallPoly& p) {
+  if (p.n < 3) return 0.0;
+  double s = 0.0;
+  for (int i = 0, j = p.n - 1; i < p.n; j = i++) s += p.x[j] * p.y[i] - p.x[i] * p.y[j];
+  return 0.5 * std::abs(s);
+}
+
+// Area of the part of r inside [-hx, hx] x [-hy, hy] (hx, hy >= 0); `full_area` (r's own
+// area) is returned as is when r lies wholly inside.
+double area_within(const LocalRect& r, double hx, double hy, double full_area) {
+  const double ex = r.ex(), ey = r.ey();
+  if (!(r.cx - ex < hx && r.cx + ex > -hx && r.cy - ey < hy && r.cy + ey > -hy)) return 0.0;
+  const bool right = r.cx + ex > hx, left = r.cx - ex < -hx;
+  const bool top = r.cy + ey > hy, bottom = r.cy - ey < -hy;
+  if (!(right || left || top || bottom)) return full_area;
+  // Corners in the order of YawBox::footprint().
+  SmallPoly a, b;
+  a.push(r.cx - r.ux - r.vx, r.cy - r.uy - r.vy);
+  a.push(r.cx + r.ux - r.vx, r.cy + r.uy - r.vy);
+  a.push(r.cx + r.ux + r.vx, r.cy + r.uy + r.vy);
+  a.push(r.cx - r.ux + r.vx, r.cy - r.uy + r.vy);
+  SmallPoly* cur = &a;
+  SmallPoly* next = &b;
+  auto clip = [&](int axis, double sign, double h) {
+    clip_axis(*cur, axis, sign, h, next);
+    std::swap(cur, next);
+  };
+  if (right) clip(0, 1.0, hx);
+  if (left) clip(0, -1.0, hx);
+  if (top) clip(1, 1.0, hy);
+  if (bottom) clip(1, -1.0, hy);
+  return small_poly_area(*cur);
+}
+
+}  // namespace
+
 double footprint_intersection_area(const YawBox& a, const YawBox& b) {
   const double dx = b.center.x() - a.center.x();
   const double dy = b.center.y() - a.center.y();
-  const double r = a.footprint_radius() + b.footprint_radius();
-  if (dx * dx + dy * dy >= r * r) return 0.0;
+  // Bounding squares from half the L1 diagonals (no square roots): the cheap rejection
+  // of the far pairs a collision query mostly meets.
+  const double ra = 0.5 * (std::abs(a.size.x()) + std::abs(a.size.y()));
+  const double rb = 0.5 * (std::abs(b.size.x()) + std::abs(b.size.y()));
+  if (std::abs(dx) >= ra + rb || std::abs(dy) >= ra + rb) return 0.0;
 
-  const double rel = b.yaw - a.yaw;
-  double sr, cr;
-  cached_sincos(rel, &sr, &cr);
+  double sa, ca, sr, cr;
+  relative_sincos(a, b, &sa, &ca, &sr, &cr);
   const bool parallel = std::abs(sr) <= kAlignedEps;
   if (parallel || std::abs(cr) <= kAlignedEps) {
-    double sa, ca;
-    cached_sincos(a.yaw, &sa, &ca);
     const double lx = ca * dx + sa * dy;  // b's centre in a's frame
     const double ly = -sa * dx + ca * dy;
     const double bx = 0.5 * (parallel ? b.size.x() : b.size.y());
@@ -88,47 +203,43 @@ double footprint_intersection_area(const YawBox& a, const YawBox& b) {
     return interval_overlap(0.0, 0.5 * a.size.x(), lx, bx) *
            interval_overlap(0.0, 0.5 * a.size.y(), ly, by);
   }
-  return convex_intersection_area(a.footprint(), b.footprint());
+  const LocalRect r = in_frame_of(b, a, sa, ca, sr, cr);
+  const double hax = 0.5 * std::abs(a.size.x()), hay = 0.5 * std::abs(a.size.y());
+  // Separating axes of b (those of a are tested inside area_within): a's centre and
+  // extents in b's frame.
+  const double bx = -(cr * r.cx + sr * r.cy), by = -(-sr * r.cx + cr * r.cy);
+  const double eax = std::abs(cr) * hax + std::abs(sr) * hay;
+  const double eay = std::abs(sr) * hax + std::abs(cr) * hay;
+  if (std::abs(bx) >= 0.5 * std::abs(b.size.x()) + eax || std::abs(by) >= 0.5 * std::abs(b.size.y()) + eay)
+    return 0.0;
+  return area_within(r, hax, hay, std::abs(b.size.x() * b.size.y()));
 }
 
 double intersection_volume(const YawBox& a, const YawBox& b) {
-  // The z test is the cheapest rejection; the circle test is inside the footprint routine.
+  // The z test is the cheapest rejection; the others are inside the footprint routine.
   const double dz = z_overlap(a, b);
   if (dz <= 0.0) return 0.0;
   return dz * footprint_intersection_area(a, b);
 }
 
-namespace {
-
-// Whether the footprint of `inner` lies within that of `outer` (corners tested in the
-// outer box's frame): the common case of a box in a room or a laptop on a desk, decided
-// without clipping.
-bool footprint_within(const YawBox& inner, const YawBox& outer) {
-  double c, s;
-  cached_sincos(outer.yaw, &s, &c);
-  const double hx = 0.5 * outer.size.x(), hy = 0.5 * outer.size.y();
-  const ConvexPolygon fp = inner.footprint();
-  for (int k = 0; k < fp.n; ++k) {
-    const double dx = fp.v[k].x() - outer.center.x(), dy = fp.v[k].y() - outer.center.y();
-    if (std::abs(c * dx + s * dy) > hx || std::abs(-s * dx + c * dy) > hy) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 double volume_outside(const YawBox& box, const YawBox& container) {
-  if (box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z() &&
-      footprint_within(box, container))
-    return 0.0;
-  return std::max(0.0, box.volume() - intersection_volume(box, container));
+  const LocalRect r = in_frame_of(box, container);
+  const double hx = 0.5 * std::abs(container.size.x()), hy = 0.5 * std::abs(container.size.y());
+  const bool z_within = box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z();
+  // The common case of a box in the room, decided without clipping.
+  if (z_within && rect_within(r, hx, hy)) return 0.0;
+  const double dz = z_overlap(box, container);
+  const double inside = dz > 0.0 ? dz * area_within(r, hx, hy, std::abs(box.size.x() * box.size.y())) : 0.0;
+  return std::max(0.0, box.volume() - inside);
 }
 
 double xy_overlap_ratio(const YawBox& child, const YawBox& parent) {
   const double child_area = child.size.x() * child.size.y();
   if (!(child_area > 0.0)) return 0.0;
-  if (footprint_within(child, parent)) return 1.0;
-  return std::clamp(footprint_intersection_area(child, parent) / child_area, 0.0, 1.0);
+  const LocalRect r = in_frame_of(child, parent);
+  const double hx = 0.5 * std::abs(parent.size.x()), hy = 0.5 * std::abs(parent.size.y());
+  if (rect_within(r, hx, hy)) return 1.0;
+  return std::clamp(area_within(r, hx, hy, child_area) / child_area, 0.0, 1.0);
 }
 
 double iou3d(const YawBox& a, const YawBox& b) {

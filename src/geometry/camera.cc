@@ -40,18 +40,6 @@ bool is_rotation(const Mat3& R, double tol) {
   return ortho_err <= tol && std::abs(R.determinant() - 1.0) <= tol;
 }
 
-bool Camera::project(const Vec3& point_in_world, Vec2* pixel) const {
-  const Vec3 pc = to_cam(point_in_world);
-  if (!(pc.z() > kNearM)) return false;
-  *pixel = project_cam(pc);
-  return true;
-}
-
-Vec2 Camera::project_cam(const Vec3& point_in_cam) const {
-  const Vec3 q = K * point_in_cam;
-  return Vec2(q.x() / q.z(), q.y() / q.z());
-}
-
 Vec3 Camera::ray_in_world(const Vec2& pixel) const {
   // Intrinsics are upper triangular, so a back substitution replaces the inverse.
   const Vec3 dir_cam = K.triangularView<Eigen::Upper>().solve(Vec3(pixel.x(), pixel.y(), 1.0));

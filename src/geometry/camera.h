@@ -24,6 +24,16 @@ void pitch_roll_from_cam_from_world(const Mat3& cam_from_world, double* pitch_ra
 // True when R is orthonormal with determinant +1 within `tol` (max abs entry error).
 bool is_rotation(const Mat3& R, double tol = 1e-4);
 
+// m * v written out: Eigen's fixed-size product is an out-of-line call at -O2, and the
+// 2D terms project every joint of every proposal. The sums are in the order Eigen 3.4's
+// SSE2 product uses (rows 0 and 1 as one packet, row 2 from its second term), so the
+// pixels are bit for bit those of `m * v`.
+inline Vec3 mul3(const Mat3& m, const Vec3& v) {
+  return Vec3(m(0, 0) * v.x() + m(0, 1) * v.y() + m(0, 2) * v.z(),
+              m(1, 0) * v.x() + m(1, 1) * v.y() + m(1, 2) * v.z(),
+              m(2, 1) * v.y() + m(2, 2) * v.z() + m(2, 0) * v.x());
+}
+
 struct Camera {
   Mat3 K = Mat3::Identity();                 // intrinsics, pixels
   Mat3 cam_from_world = level_cam_from_world();
@@ -31,11 +41,19 @@ struct Camera {
   // Points closer than this in front of the camera (camera z, metres) count as behind.
   static constexpr double kNearM = 0.05;
 
-  Vec3 to_cam(const Vec3& point_in_world) const { return cam_from_world * point_in_world; }
+  Vec3 to_cam(const Vec3& point_in_world) const { return mul3(cam_from_world, point_in_world); }
   // Pixel of a world point; false (pixel untouched) when camera z <= kNearM.
-  bool project(const Vec3& point_in_world, Vec2* pixel) const;
+  bool project(const Vec3& point_in_world, Vec2* pixel) const {
+    const Vec3 pc = to_cam(point_in_world);
+    if (!(pc.z() > kNearM)) return false;
+    *pixel = project_cam(pc);
+    return true;
+  }
   // Pixel of a point already in the camera frame (no near test).
-  Vec2 project_cam(const Vec3& point_in_cam) const;
+  Vec2 project_cam(const Vec3& point_in_cam) const {
+    const Vec3 q = mul3(K, point_in_cam);
+    return Vec2(q.x() / q.z(), q.y() / q.z());
+  }
   // Unit direction in the world frame of the ray through a pixel.
   Vec3 ray_in_world(const Vec2& pixel) const;
 };

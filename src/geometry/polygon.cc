@@ -54,12 +54,19 @@ void clip_half_plane(const ConvexPolygon& in, Side side, ConvexPolygon* out) {
   }
 }
 
+// Copies only the n vertices in use: a whole ConvexPolygon is half a kilobyte, mostly
+// unused capacity.
+inline void copy_vertices(const ConvexPolygon& in, ConvexPolygon* out) {
+  std::copy(in.v.begin(), in.v.begin() + in.n, out->v.begin());
+  out->n = in.n;
+}
+
 // A copy with positive signed area (counter-clockwise in a y-up frame); returns twice its
 // area. Polygons reach us in either winding (e.g. image polygons built in the y-down pixel
 // frame, or footprints of boxes with a negative size), so the routines that rely on the
 // orientation normalise their inputs instead of trusting the caller.
 double ccw_copy(const ConvexPolygon& in, ConvexPolygon* out) {
-  *out = in;
+  copy_vertices(in, out);
   const double a2 = signed_area2(in);
   if (a2 < 0.0) std::reverse(out->v.begin(), out->v.begin() + out->n);
   return std::abs(a2);
@@ -91,7 +98,7 @@ void clip_convex(const ConvexPolygon& subject, const ConvexPolygon& clip, Convex
     cur = 1 - cur;
     if (bufs[cur].n < 3) return;
   }
-  *out = bufs[cur];
+  copy_vertices(bufs[cur], out);
   finish(out);
 }
 

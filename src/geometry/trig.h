@@ -13,7 +13,8 @@ inline void cached_sincos(double angle, double* s, double* c) {
   struct Entry {
     double angle, s, c;
   };
-  constexpr int kSlots = 64;
+  // 256 slots (6 KB): a room of a hundred boxes keeps every yaw of a neighbourhood.
+  constexpr int kSlots = 256;
   static thread_local Entry cache[kSlots] = {};
   static thread_local bool ready = false;
   if (!ready) {

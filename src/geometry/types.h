@@ -20,5 +20,9 @@ struct Rect2 {
 
 // IoU of two rectangles, in [0, 1]; 0 when either is empty.
 double rect_iou(const Rect2& a, const Rect2& b);
+// Generalised IoU (Rezatofighi et al. 2019): IoU - area(C minus the union) / area(C), C
+// the smallest rectangle enclosing both; in [-1, 1], equal to the IoU when one holds the
+// other, and still falling as disjoint rectangles move apart (where the IoU is flat 0).
+double rect_giou(const Rect2& a, const Rect2& b);
 
 }  // namespace holistic

@@ -69,6 +69,7 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     obs.score = o.score;
     obs.category = o.category >= 0 ? o.category : categories.find(o.label);
     set_category_priors(categories[obs.category], &obs);
+    obs.yaw_init_rad = o.box3d->yaw;
     P.objects.push_back(obs);
     S.objects.push_back(*o.box3d);
   }
@@ -86,6 +87,8 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     S.humans.push_back(HumanGeometry::from_pose(*h.pose));
   }
   S.layout = scene.layout ? *scene.layout : room_around(S);
+  P.has_layout_observation = true;
+  P.layout_observed = S.layout;
 
   // Relations given in the input.
   auto node_of = [&](const std::string& id) -> NodeId {

@@ -23,6 +23,8 @@ class Pipeline {
       model_.set_enabled(kCollision, false);
     }
     if (!options.use_hoi) converted_.problem.hoi.clear();
+    converted_.problem.layout_wall_std_m = options.layout_wall_std_m;
+    converted_.problem.yaw_init_std_rad = options.yaw_init_std_rad;
   }
 
   InferReport run() {
@@ -35,6 +37,7 @@ class Pipeline {
       match_interactions(S, options_, priors_, categories_, converted_.fixed_hoi_edges, &P);
     if (!converted_.support_given || options_.use_hoi) choose_support(S, options_, categories_, &P);
     model_.bind(P, S);
+    settle_on_supports(P, options_, model_, &S);
     Sampler sampler(P, model_, &S, options_, &rng_);
     if (options_.record_trace) sampler.set_trace(&report_.trace);
     report_.terms_before = model_.terms(StateView(S));
@@ -63,6 +66,7 @@ class Pipeline {
       choose_support(S, options_, categories_, &P);
       model_.set_enabled(kHoi, true);
       rebind(sampler);
+      settle(sampler);
       p2.energy_after = sampler.energy();
       report_.phases.push_back(p2);
     }
@@ -75,6 +79,7 @@ class Pipeline {
         choose_support(S, options_, categories_, &P);
         P.reset_movable();
         rebind(sampler);
+        settle(sampler);
         anneal(sampler, options_.phase4, 4, "top_down_refine");
         report_.phases.back().matched = P.num_objects() - before;
       }
@@ -94,6 +99,12 @@ class Pipeline {
     sampler.resync();
   }
 
+  // Objects whose new parent is a slide away are moved onto it when that lowers the
+  // energy; the chain alone would take many small steps against the 2D term to get there.
+  void settle(Sampler& sampler) {
+    if (settle_on_supports(converted_.problem, options_, model_, &converted_.state) > 0) sampler.resync();
+  }
+
   void anneal(Sampler& sampler, const PhaseSchedule& schedule, int phase_id, const char* name) {
     PhaseReport rep{name};
     rep.energy_before = sampler.energy();
@@ -104,8 +115,10 @@ class Pipeline {
       const int end = std::min(schedule.iterations, begin + chunk);
       sampler.run(schedule, begin, end, phase_id);
       if (options_.support_reselect_every > 0 && end < schedule.iterations &&
-          choose_support(converted_.state, options_, categories_, &converted_.problem))
+          choose_support(converted_.state, options_, categories_, &converted_.problem)) {
         rebind(sampler);
+        settle(sampler);
+      }
     }
     sampler.resync();  // drop accumulated rounding
     rep.energy_after = sampler.energy();

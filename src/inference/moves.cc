@@ -45,11 +45,14 @@ Move draw_dynamic(const Problem& problem, NodeId node, const InferOptions& o, do
     }
   } else {
     const bool object = problem.is_object_node(node);
-    // Objects: 4 translations, rotate, scale, scale one axis; humans: no per-axis scale.
-    const int k = rng.index(object ? 7 : 6);
+    // Objects: 4 translations, rotate, scale, scale one axis, slide; humans: no per-axis
+    // scale.
+    int k = rng.index(object ? 8 : 7);
+    if (!object && k == 6) k = static_cast<int>(Dynamic::kSlide);
     m.dynamic = static_cast<Dynamic>(k);
     if (k <= 3) m.step = object ? s.object_translate_m : s.human_translate_m;
     else if (k == 4) m.step = object ? s.object_rotate_rad : s.human_rotate_rad;
+    else if (m.dynamic == Dynamic::kSlide) m.step = s.slide_log;
     else m.step = object ? s.object_scale_log : s.human_scale_log;
     if (m.dynamic == Dynamic::kScaleAxis) m.axis = rng.index(3);
   }
@@ -100,6 +103,12 @@ void apply_move(const Problem& problem, const Move& m, double multiple, NodeValu
       case Dynamic::kRotate: b.yaw += d; break;
       case Dynamic::kScale: b.size *= std::exp(d); break;
       case Dynamic::kScaleAxis: b.size[m.axis] *= std::exp(d); break;
+      case Dynamic::kSlide: {
+        const double f = std::exp(d);
+        b.center *= f;
+        b.size *= f;
+        break;
+      }
       default: break;
     }
     return;
@@ -112,6 +121,12 @@ void apply_move(const Problem& problem, const Move& m, double multiple, NodeValu
     case Dynamic::kTranslateDepth: p.pelvis_in_world += d * along_ray(p.pelvis_in_world); break;
     case Dynamic::kRotate: p.yaw += d; break;
     case Dynamic::kScale: p.scale *= std::exp(d); break;
+    case Dynamic::kSlide: {
+      const double f = std::exp(d);
+      p.pelvis_in_world *= f;
+      p.scale *= f;
+      break;
+    }
     default: break;
   }
   out->human.update();

@@ -5,6 +5,10 @@
 //            q2 rotate (yaw); q3 scale about the centre (all axes, or one).
 //   humans:  q1 translate along x, y, z or the ray through the pelvis; q2 rotate about
 //            the pelvis; q3 scale about the pelvis.
+//   both:    slide, scaling the node about the camera centre (position and size by the
+//            same factor). The projection does not change, so this is the move along
+//            the direction the 2D likelihood cannot see: support, collision, interaction
+//            and size priors decide it alone, without first undoing a 2D misfit.
 //   layout:  q1 move one wall toward or away from the room centre; q2 move the floor
 //            (the camera height).
 //   camera:  pitch or roll (the camera stays at the origin).
@@ -18,7 +22,7 @@ namespace holistic {
 
 enum class Dynamic : int {
   kTranslateX, kTranslateY, kTranslateZ, kTranslateDepth, kRotate, kScale, kScaleAxis,
-  kWall, kFloor, kPitch, kRoll
+  kSlide, kWall, kFloor, kPitch, kRoll
 };
 
 struct Move {

@@ -36,10 +36,16 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("layout_move_probability", o.layout_move_probability);
   fn("camera_move_probability", o.camera_move_probability);
   fn("support_lambda", o.support_lambda);
+  fn("max_slide_factor", o.max_slide_factor);
+  fn("support_none_score", o.support_none_score);
+  fn("support_prior_lift", o.support_prior_lift);
   fn("hoi_action_threshold", o.hoi_action_threshold);
   fn("hoi_match_radius_m", o.hoi_match_radius_m);
   fn("scene_scale_probability", o.scene_scale_probability);
+  fn("layout_wall_std_m", o.layout_wall_std_m);
+  fn("yaw_init_std_rad", o.yaw_init_std_rad);
   fn("steps.scene_scale_log", o.steps.scene_scale_log);
+  fn("steps.slide_log", o.steps.slide_log);
   fn("top_down_threshold", o.top_down_threshold);
 }
 
@@ -83,6 +89,7 @@ bool InferOptions::validate(std::string* error) const {
     return fail("layout, camera and scene-scale move probabilities must sum below 1");
   if (hoi_action_threshold > 1 || top_down_threshold > 1)
     return fail("action thresholds are probabilities in [0, 1]");
+  if (max_slide_factor < 1) return fail("max_slide_factor must be >= 1");
   if (steps.min_step_fraction > 1) return fail("steps.min_step_fraction must be in [0, 1]");
   return true;
 }

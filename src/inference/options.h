@@ -30,6 +30,7 @@ struct StepSizes {
   double human_scale_log = 0.02;
   double wall_m = 0.15;
   double floor_m = 0.04;
+  double slide_log = 0.04;        // one node scaled about the camera (log of the factor)
   double scene_scale_log = 0.03;  // the global move: the whole scene scaled about the camera
   double camera_rad = 0.01;
   double min_step_fraction = 0.15;
@@ -51,12 +52,20 @@ struct InferOptions {
   double camera_move_probability = 0.03;  // 0 keeps pitch and roll fixed
 
   double support_lambda = 1.0;       // lambda_s in the support choice
+  double support_none_score = 2.5;   // an object whose best parent scores above this
+                                     // (E_o + E_height - lambda_s log p) gets none
+  double support_prior_lift = 0.5;   // exponent of the average object's p(parent) the
+                                     // support prior is divided by (0: the raw prior)
+  double max_slide_factor = 2.0;     // farthest slide (about the camera) the support
+                                     // choice considers, as a factor of the distance
   int support_reselect_every = 2000; // proposals between support re-choices (0: never)
   double hoi_action_threshold = 0.5; // action probability for phase 2 matching
   double hoi_match_radius_m = 1.0;   // farthest object centre from the prior's best
                                      // place that a match accepts ("or none")
   double top_down_threshold = 0.6;   // action probability for phase 4 sampling
 
+  double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
+  double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
   double scene_scale_probability = 0.01;  // of the global camera-height move
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;

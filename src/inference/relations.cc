@@ -4,6 +4,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "energy/prior.h"
 #include "energy/support.h"
 #include "inference/convert.h"
 
@@ -25,51 +26,131 @@ int matched_object(const Problem& problem, int human, Action action) {
   return -1;
 }
 
+// Two objects may each be the other's best parent from different slides; in each cycle
+// the member lowest now is handed to the floor or wall instead.
+void break_support_cycles(const SceneState& state, const Problem* problem, std::vector<SupportEdge>* chosen,
+                          const std::vector<SupportEdge>* fallback) {
+  std::vector<int> edge_of(problem->num_objects(), -1);
+  for (size_t k = 0; k < chosen->size(); ++k) edge_of[problem->object_index((*chosen)[k].child)] = static_cast<int>(k);
+  for (size_t start = 0; start < chosen->size(); ++start) {
+    // Walk up from this edge's child; a walk longer than the number of objects loops.
+    std::vector<int> path;
+    int node = problem->object_index((*chosen)[start].child);
+    while (node >= 0 && path.size() <= chosen->size()) {
+      if (std::find(path.begin(), path.end(), node) != path.end()) {
+        const auto first = std::find(path.begin(), path.end(), node);
+        const int lowest = *std::min_element(first, path.end(), [&](int a, int b) {
+          return state.objects[a].center.z() < state.objects[b].center.z();
+        });
+        (*chosen)[edge_of[lowest]] = (*fallback)[edge_of[lowest]];
+        path.clear();
+        node = problem->object_index((*chosen)[start].child);  // walk again: more loops?
+        continue;
+      }
+      path.push_back(node);
+      const int k = edge_of[node];
+      node = (k >= 0 && (*chosen)[k].parent == ParentKind::kObject) ? (*chosen)[k].parent_object : -1;
+    }
+  }
+}
+
 }  // namespace
+
+double slide_factor_to(const YawBox& box, double z) {
+  // The camera is at height 0: a bottom at or above it, or a target above it, cannot be
+  // reached by scaling about the camera.
+  const double bottom = box.bottom_z();
+  if (bottom > -1e-3 || z > -1e-3) return 1.0;
+  return z / bottom;
+}
+
+YawBox slid(const YawBox& box, double factor) {
+  YawBox out = box;
+  out.center *= factor;
+  out.size *= factor;
+  return out;
+}
 
 bool choose_support(const SceneState& state, const InferOptions& options,
                     const CategoryTable& categories, Problem* problem) {
   const StateView view(state);
-  std::vector<SupportEdge> chosen;
+  std::vector<SupportEdge> chosen, fallback;
   const int no = problem->num_objects();
   std::vector<bool> held(no, false);
   for (const HoiEdge& e : problem->hoi)
     if (e.action == kRead || e.action == kCall || e.action == kHold) held[e.object] = true;
+  // Size-prior change in support-energy units (the support choice is unweighted).
+  const double size_rate =
+      options.weights.support > 0 ? options.weights.prior / options.weights.support : 0.0;
+  NodeValue moved;
+  const int unknown = categories.find("unknown");
   for (int i = 0; i < no; ++i) {
     // An object in a person's hands rests on neither furniture nor floor.
     if (held[i]) continue;
     const NodeId child = problem->object_node(i);
     const int cat = problem->objects[i].category;
+    const ObjectObservation& obs = problem->objects[i];
     const YawBox& box = state.objects[i];
+    const double size_now = PriorTerm::size_energy(box.size, obs.size_mean_m, obs.size_std_m);
     SupportEdge best{child, ParentKind::kFloor, -1};
     double best_score = INFINITY;
-    auto consider = [&](const SupportEdge& e, std::string_view parent_name) {
-      const double p = categories.support_probability(cat, parent_name);
-      const double score =
-          SupportTerm::edge_energy(*problem, e, view) - options.support_lambda * std::log(p);
+    SupportEdge best_fixed{child, ParentKind::kFloor, -1};  // best of floor and wall
+    double best_fixed_score = INFINITY;
+    // Each parent is scored where the child is and, when the parent's top is within
+    // reach of a slide, where the child would rest on it: the image fixes an object
+    // only up to this slide, so a rough depth must not decide what it stands on.
+    auto consider = [&](const SupportEdge& e, std::string_view parent_name, double top_z) {
+      // The prior counts how often this child stands on the parent compared with an
+      // average object (the table's "unknown" pools them all), raised to `lift`: a
+      // coffee table is a rare supporter overall, so a book seldom lies on one in the
+      // counts, yet given a coffee table under it a book most likely does.
+      const double log_p = std::log(categories.support_probability(cat, parent_name)) -
+                           options.support_prior_lift * std::log(categories.support_probability(unknown, parent_name));
+      double score = SupportTerm::edge_energy(*problem, e, view);
+      const double k = std::isfinite(top_z) ? slide_factor_to(box, top_z) : 1.0;
+      if (k != 1.0 && k <= options.max_slide_factor && k >= 1.0 / options.max_slide_factor) {
+        moved.box = slid(box, k);
+        const double size_then = PriorTerm::size_energy(moved.box.size, obs.size_mean_m, obs.size_std_m);
+        score = std::min(score, SupportTerm::edge_energy(*problem, e, StateView(state, *problem, child, moved)) +
+                                    size_rate * (size_then - size_now));
+      }
+      score -= options.support_lambda * log_p;
       if (score < best_score) {
         best_score = score;
         best = e;
       }
+      if (e.parent != ParentKind::kObject && score < best_fixed_score) {
+        best_fixed_score = score;
+        best_fixed = e;
+      }
     };
-    consider({child, ParentKind::kFloor, -1}, "floor");
-    consider({child, ParentKind::kWall, -1}, "wall");
+    consider({child, ParentKind::kFloor, -1}, "floor", view.floor_z());
+    consider({child, ParentKind::kWall, -1}, "wall", INFINITY);
     for (int j = 0; j < no; ++j) {
       if (j == i) continue;
       const YawBox& other = state.objects[j];
-      // A parent's centre lies below the child's: this keeps the support graph acyclic.
-      // The rest only asks the parent to be near, not already right: a rough initial
-      // state often has a cup's bottom a little below the table top or beside it, and a
-      // cup handed to the floor slides down its ray and never comes back.
-      if (other.center.z() >= box.center.z()) continue;
-      if (std::abs(box.bottom_z() - other.top_z()) > kSupportReachM) continue;
-      const double dx = box.center.x() - other.center.x(), dy = box.center.y() - other.center.y();
-      const double reach = other.footprint_radius() + kSupportReachM;
-      if (dx * dx + dy * dy > reach * reach) continue;
-      consider({child, ParentKind::kObject, j}, categories[problem->objects[j].category].name);
+      // The parent's centre lies below the child's, where the child is or would rest.
+      // The parent must be near, where the child is now or where a slide would put it.
+      const double k = slide_factor_to(box, other.top_z());
+      const YawBox there = (k <= options.max_slide_factor && k >= 1.0 / options.max_slide_factor) ? slid(box, k) : box;
+      auto near = [&](const YawBox& b) {
+        if (std::abs(b.bottom_z() - other.top_z()) > kSupportReachM) return false;
+        const double dx = b.center.x() - other.center.x(), dy = b.center.y() - other.center.y();
+        const double reach = other.footprint_radius() + kSupportReachM;
+        return dx * dx + dy * dy <= reach * reach;
+      };
+      const bool below_now = other.center.z() < box.center.z();
+      const bool below_there = other.center.z() < there.center.z();
+      if (!(below_now && near(box)) && !(below_there && near(there))) continue;
+      consider({child, ParentKind::kObject, j}, categories[problem->objects[j].category].name, other.top_z());
     }
+    // No parent fits well (its supporter went undetected, say): a support edge to the
+    // floor would slide the object down its ray to the floor, far from where it is.
+    if (best_score > options.support_none_score) continue;
     chosen.push_back(best);
+    fallback.push_back(best_fixed);
   }
+  break_support_cycles(state, problem, &chosen, &fallback);
   for (int h = 0; h < problem->num_humans(); ++h) {
     SupportEdge e{problem->human_node(h), ParentKind::kFloor, -1};
     const int seat = matched_object(*problem, h, kSit);
@@ -86,6 +167,36 @@ bool choose_support(const SceneState& state, const InferOptions& options,
       });
   problem->support = std::move(chosen);
   return changed;
+}
+
+int settle_on_supports(const Problem& problem, const InferOptions& options, EnergyModel& model,
+                       SceneState* state) {
+  // Parents first, so a cup follows the book it lies on.
+  std::vector<const SupportEdge*> edges;
+  for (const SupportEdge& e : problem.support)
+    if (problem.is_object_node(e.child) && e.parent != ParentKind::kWall) edges.push_back(&e);
+  std::stable_sort(edges.begin(), edges.end(), [&](const SupportEdge* a, const SupportEdge* b) {
+    return state->objects[problem.object_index(a->child)].center.z() <
+           state->objects[problem.object_index(b->child)].center.z();
+  });
+  int moved_count = 0;
+  NodeValue moved;
+  for (const SupportEdge* e : edges) {
+    const int i = problem.object_index(e->child);
+    const YawBox& box = state->objects[i];
+    const double top = e->parent == ParentKind::kFloor ? state->layout.bottom_z()
+                                                       : state->objects[e->parent_object].top_z();
+    const double k = slide_factor_to(box, top);
+    if (k == 1.0 || k > options.max_slide_factor || k < 1.0 / options.max_slide_factor) continue;
+    moved.box = slid(box, k);
+    const StateView before(*state);
+    const double d = model.local(StateView(*state, problem, e->child, moved), e->child) - model.local(before, e->child);
+    if (!(d < 0)) continue;
+    state->objects[i] = moved.box;
+    model.commit(*state, e->child);
+    ++moved_count;
+  }
+  return moved_count;
 }
 
 int match_interactions(const SceneState& state, const InferOptions& options,

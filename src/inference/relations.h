@@ -14,16 +14,32 @@
 #include <vector>
 
 #include "energy/hoi_prior.h"
+#include "energy/model.h"
 #include "energy/state.h"
 #include "inference/options.h"
 #include "scene/categories.h"
 
 namespace holistic {
 
-// Re-chooses problem->support for every object and human. Returns true when any parent
-// changed.
+// The slide of `box` (a scaling about the camera, which leaves its projection unchanged)
+// that brings its bottom to height z (world frame, m); 1 when none does (bottom or z at
+// or above the camera).
+double slide_factor_to(const YawBox& box, double z);
+// `box` with centre and size multiplied by `factor`.
+YawBox slid(const YawBox& box, double factor);
+
+// Re-chooses problem->support for every object and human. Each candidate parent is
+// scored both where the child is and where a slide within options.max_slide_factor
+// would rest it on the parent (E_height then 0, plus the change of the size prior).
+// Returns true when any parent changed.
 bool choose_support(const SceneState& state, const InferOptions& options,
                     const CategoryTable& categories, Problem* problem);
+
+// Slides each object onto its floor or object parent (within options.max_slide_factor)
+// when that lowers the energy of `model`, which must be bound to problem and *state.
+// Returns the number of objects moved.
+int settle_on_supports(const Problem& problem, const InferOptions& options, EnergyModel& model,
+                       SceneState* state);
 
 // Phase 2: replaces the automatically matched edges of problem->hoi (those from index
 // `fixed_edges` on; the first `fixed_edges` came with the input and are kept).

@@ -4,6 +4,17 @@
 #include <cmath>
 
 namespace holistic {
+namespace {
+
+// Copies only the member of a NodeValue that `node` uses: a whole value is over a
+// kilobyte (a person's pose and body geometry), while a box is 56 bytes.
+void copy_node_value(const Problem& problem, NodeId node, const NodeValue& from, NodeValue* to) {
+  if (node == kCameraNode) to->camera = from.camera;
+  else if (node == kLayoutNode || problem.is_object_node(node)) to->box = from.box;
+  else to->human = from.human;
+}
+
+}  // namespace
 
 Sampler::Sampler(const Problem& problem, EnergyModel& model, SceneState* state,
                  const InferOptions& options, Rng* rng)
@@ -84,7 +95,7 @@ bool Sampler::step(double temperature, double step_scale) {
   const NodeId node = move.node;
 
   load_node(*state_, problem_, node, &plus_);
-  minus_ = plus_;
+  copy_node_value(problem_, node, plus_, &minus_);
   apply_move(problem_, move, +1.0, &plus_);
   apply_move(problem_, move, -1.0, &minus_);
 
@@ -93,7 +104,7 @@ bool Sampler::step(double temperature, double step_scale) {
   const double d_plus = model_.local(StateView(*state_, problem_, node, plus_), node) - e0;
   const double d_minus = model_.local(StateView(*state_, problem_, node, minus_), node) - e0;
   const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
-    twice_ = dir > 0 ? plus_ : minus_;
+    copy_node_value(problem_, node, dir > 0 ? plus_ : minus_, &twice_);
     apply_move(problem_, move, dir, &twice_);
     return model_.local(StateView(*state_, problem_, node, twice_), node) - e0;
   });

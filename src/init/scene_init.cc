@@ -100,6 +100,12 @@ bool SceneInitOptions::validate(std::string* error) const {
     if (error) *error = "human init: " + why;
     return false;
   }
+  for (auto [name, v] : {std::pair{"run_layout_wall_std_m", run_layout_wall_std_m},
+                         std::pair{"run_yaw_init_std_rad", run_yaw_init_std_rad}})
+    if (!(v >= 0) || !std::isfinite(v)) {
+      if (error) *error = std::string(name) + " must be a finite number >= 0";
+      return false;
+    }
   return true;
 }
 
@@ -238,32 +244,12 @@ RunResult init_and_infer(const Scene& observations, const SceneInitOptions& init
     return unposed.count(r.child) || unboxed.count(r.child) || unboxed.count(r.parent);
   });
   std::erase_if(sub.hoi, [&](const HoiRelation& r) { return unposed.count(r.human) || unboxed.count(r.object); });
-  // The energy compares the whole projection with the detection, which the image border
-  // cuts: left alone it pulls a cut object inside the frame. Inference sees cut sides
-  // extended to where init's box projects; the output keeps the detections as given.
-  std::map<std::string, Rect2> given_boxes;
-  if (init_options.extend_cut_detections && sub.image) {
-    const double w = sub.image->width, h = sub.image->height, m = init_options.camera.border_px;
-    for (SceneObject& obj : sub.objects) {
-      if (!obj.bbox2d || !obj.box3d) continue;
-      Rect2 d = *obj.bbox2d, p;
-      if (!projected_rect(*obj.box3d, sub.camera, 0, 0, &p)) continue;
-      const Rect2 before = d;
-      if (d.x1 <= m) d.x1 = std::min(d.x1, p.x1);
-      if (d.y1 <= m) d.y1 = std::min(d.y1, p.y1);
-      if (d.x2 >= w - m) d.x2 = std::max(d.x2, p.x2);
-      if (d.y2 >= h - m) d.y2 = std::max(d.y2, p.y2);
-      if (d.x1 != before.x1 || d.y1 != before.y1 || d.x2 != before.x2 || d.y2 != before.y2) {
-        given_boxes[obj.id] = before;
-        obj.bbox2d = d;
-      }
-    }
-  }
-  InferResult r = infer(sub, infer_options);
-  for (SceneObject& obj : r.scene.objects) {
-    auto it = given_boxes.find(obj.id);
-    if (it != given_boxes.end()) obj.bbox2d = it->second;
-  }
+  InferOptions options = infer_options;
+  if (options.layout_wall_std_m == InferOptions{}.layout_wall_std_m)
+    options.layout_wall_std_m = init_options.run_layout_wall_std_m;
+  if (options.yaw_init_std_rad == InferOptions{}.yaw_init_std_rad)
+    options.yaw_init_std_rad = init_options.run_yaw_init_std_rad;
+  InferResult r = infer(sub, options);
   out.infer = std::move(r.report);
   out.scene = std::move(r.scene);
   if (!unposed.empty()) {

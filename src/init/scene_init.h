@@ -39,10 +39,15 @@ struct SceneInitOptions {
   // with the posture template on the floor.
   bool template_fallback = true;
   bool write_support = true;      // write the objects' support relations
-  // init_and_infer only: detections cut by the image border are shown to inference
-  // with their cut sides extended to where init's box projects (the energy compares
-  // the uncut projection with the detection); the output keeps the given boxes.
-  bool extend_cut_detections = true;
+  // init_and_infer only: the walls' prior spread inference uses (unless its options set
+  // another). init's layout is the smallest room that holds init's objects, a bound
+  // rather than a sighting of the walls; infer's default (0.3 m, for a layout from a
+  // layout estimator or the user) would hold the objects inside it.
+  double run_layout_wall_std_m = 1.0;
+  // Likewise the objects' yaw prior: init picks each yaw among hypotheses by the 2D fit,
+  // and inference is left free to revise it (infer's default, 0.3 rad, held init's
+  // yaws and its depth error rose from 0.123 to 0.158 m on the synthetic scenes).
+  double run_yaw_init_std_rad = 0.0;
 
   bool validate(std::string* error) const;
 };
