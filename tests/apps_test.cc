@@ -62,6 +62,22 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_NE(ih.out.find("--no-physics"), std::string::npos);
 }
 
+// Issue 4's synthetic figure: the bench started from init on the observations alone.
+// Three scenes (too few for depth, which needs the 200: docs/init.md): the full model
+// (what `holistic run` returns) resolves init's collisions and fits the people's
+// keypoints better, and the JSON says which start it used.
+TEST(Cli, BenchFromObservationsStartsAtInit) {
+  const Result r = run("bench --count 3 --threads 1 --from-observations --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["initial_state"], "init from obs.json");
+  const auto& init = j["variants"]["initial"];
+  const auto& full = j["variants"]["full"];
+  EXPECT_GT(init["iou2d"].get<double>(), 0.5);  // init fits the detections
+  EXPECT_LT(full["collision_m3"].get<double>(), 0.5 * init["collision_m3"].get<double>());
+  EXPECT_LT(full["pose2d_px"].get<double>(), init["pose2d_px"].get<double>());
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

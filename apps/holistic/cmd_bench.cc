@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "eval/bench.h"
+#include "init/scene_init.h"
 #include "progress.h"
 #include "scene/io.h"
 #include "synth/generator.h"
@@ -24,7 +25,21 @@ struct BenchArgs {
   int threads = 0;
   std::string folder, config, per_scene, save;
   bool json = false, diagnose = false;
+  bool from_observations = false;
 };
+
+// The initial state `holistic run` would start inference from: init on the 2D
+// observations alone. Objects and people init cannot place take no part (as in run).
+Scene initial_from_observations(const Scene& observations) {
+  Scene s = init_scene(observations, SceneInitOptions{}).scene;
+  std::erase_if(s.objects, [](const SceneObject& o) { return !o.box3d; });
+  std::erase_if(s.humans, [](const SceneHuman& h) { return !h.pose; });
+  std::erase_if(s.support, [&](const SupportRelation& r) {
+    return s.find_object(r.child) < 0 && s.find_human(r.child) < 0;
+  });
+  std::erase_if(s.hoi, [&](const HoiRelation& r) { return s.find_human(r.human) < 0 || s.find_object(r.object) < 0; });
+  return s;
+}
 
 std::string per_scene_csv(const BenchResult& r) {
   std::ostringstream out;
@@ -64,6 +79,15 @@ int run_bench_command(const BenchArgs& a) {
     }
   }
   if (a.infer_seed_given) options.infer.seed = a.infer_seed;
+  if (a.from_observations) {
+    // run's priors about init's state (docs/init.md), unless the config chose others.
+    const InferOptions defaults;
+    const SceneInitOptions run;
+    if (options.infer.layout_wall_std_m == defaults.layout_wall_std_m)
+      options.infer.layout_wall_std_m = run.run_layout_wall_std_m;
+    if (options.infer.yaw_init_std_rad == defaults.yaw_init_std_rad)
+      options.infer.yaw_init_std_rad = run.run_yaw_init_std_rad;
+  }
   options.threads = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
   options.diagnose = a.diagnose;
   options.keep_scenes = !a.save.empty();
@@ -84,21 +108,29 @@ int run_bench_command(const BenchArgs& a) {
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(a.folder, ec))
       if (e.is_directory() && std::filesystem::exists(e.path() / "gt.json") &&
-          std::filesystem::exists(e.path() / "init.json"))
+          std::filesystem::exists(e.path() / (a.from_observations ? "obs.json" : "init.json")))
         dirs.push_back(e.path());
     if (ec || dirs.empty()) {
-      std::cerr << "holistic bench: " << a.folder << ": no scene folders with init.json and gt.json\n";
+      std::cerr << "holistic bench: " << a.folder << ": no scene folders with "
+                << (a.from_observations ? "obs.json" : "init.json") << " and gt.json\n";
       return kExitBadInput;
     }
     std::sort(dirs.begin(), dirs.end());
     count = static_cast<int>(dirs.size());
-    make_case = [&dirs](int k) {
+    const bool obs = a.from_observations;
+    make_case = [&dirs, obs](int k) {
+      if (obs)
+        return BenchCase{dirs[k].filename().string(),
+                         initial_from_observations(read_scene_file((dirs[k] / "obs.json").string())),
+                         read_scene_file((dirs[k] / "gt.json").string())};
       return BenchCase{dirs[k].filename().string(), read_scene_file((dirs[k] / "init.json").string()),
                        read_scene_file((dirs[k] / "gt.json").string())};
     };
   } else {
-    make_case = [&synth](int k) {
+    const bool obs = a.from_observations;
+    make_case = [&synth, obs](int k) {
       SynthScene s = generate_scene(synth, k);
+      if (obs) return BenchCase{s.name, initial_from_observations(s.observations), std::move(s.truth)};
       return BenchCase{s.name, std::move(s.initial), std::move(s.truth)};
     };
   }
@@ -141,6 +173,7 @@ int run_bench_command(const BenchArgs& a) {
                                                std::to_string(a.seed + count - 1)
                                          : a.folder;
     j["infer_seed"] = options.infer.seed;
+    j["initial_state"] = a.from_observations ? "init from obs.json" : "init.json";
     std::cout << j.dump(2) << "\n";
   } else {
     if (a.folder.empty())
@@ -148,6 +181,9 @@ int run_bench_command(const BenchArgs& a) {
                 << options.infer.seed << " + scene index\n\n";
     else
       std::cout << "Scenes from " << a.folder << "; inference seed " << options.infer.seed << " + scene index\n\n";
+    if (a.from_observations)
+      std::cout << "Initial state: holistic init on the 2D observations alone (obs.json); the full\n"
+                   "model is what holistic run returns.\n\n";
     std::cout << bench_tables(result);
   }
   return kExitOk;
@@ -166,6 +202,9 @@ Runner register_bench(CLI::App& app) {
   app.add_option("--infer-seed", a->infer_seed, "Inference seed of the first scene (default 1)")
       ->each([a](const std::string&) { a->infer_seed_given = true; });
   app.add_option("--folder", a->folder, "Read DIR/*/init.json and DIR/*/gt.json instead of generating scenes");
+  app.add_flag("--from-observations", a->from_observations,
+               "Start from `holistic init` on the 2D observations (obs.json) instead of the perturbed truth "
+               "(init.json): the full model is then what `holistic run` returns");
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");
