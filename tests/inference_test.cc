@@ -130,6 +130,28 @@ TEST(Moves, SlideKeepsTheProjection) {
   }
 }
 
+// The global tilt turns the camera and every node with it: the centres' and pelvises'
+// pixels stay where they were, the camera's angle changes by the step.
+TEST(Moves, TiltKeepsEveryCentreOnItsRay) {
+  Problem P;
+  SceneState S;
+  testing::random_problem(6, 2, 11, &P, &S);
+  for (bool roll : {false, true}) {
+    SceneState T = S;
+    tilt_scene(S, roll, 0.05, &T);
+    EXPECT_NEAR(T.camera.pitch_rad - S.camera.pitch_rad, roll ? 0.0 : 0.05, 1e-12);
+    EXPECT_NEAR(T.camera.roll_rad - S.camera.roll_rad, roll ? 0.05 : 0.0, 1e-12);
+    auto same_pixel = [&](const Vec3& a, const Vec3& b) {
+      Vec2 pa, pb;
+      ASSERT_EQ(S.camera.camera.project(a, &pa), T.camera.camera.project(b, &pb));
+      if (S.camera.camera.project(a, &pa)) EXPECT_LT((pa - pb).norm(), 1e-7);
+    };
+    for (size_t i = 0; i < S.objects.size(); ++i) same_pixel(S.objects[i].center, T.objects[i].center);
+    for (size_t j = 0; j < S.humans.size(); ++j)
+      same_pixel(S.humans[j].pose.pelvis_in_world, T.humans[j].pose.pelvis_in_world);
+  }
+}
+
 // A laptop whose rough depth puts it about half as far from the camera, over 0.3 m above the desk,
 // is offered the desk where a slide would rest it, chooses it over the
 // floor, and settling slides it onto the desk without moving its image.

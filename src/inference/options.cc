@@ -43,6 +43,7 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("hoi_match_radius_m", o.hoi_match_radius_m);
   fn("scene_scale_probability", o.scene_scale_probability);
   fn("layout_wall_std_m", o.layout_wall_std_m);
+  fn("tilt_move_fraction", o.tilt_move_fraction);
   fn("yaw_init_std_rad", o.yaw_init_std_rad);
   fn("steps.scene_scale_log", o.steps.scene_scale_log);
   fn("steps.slide_log", o.steps.slide_log);
@@ -89,6 +90,7 @@ bool InferOptions::validate(std::string* error) const {
     return fail("layout, camera and scene-scale move probabilities must sum below 1");
   if (hoi_action_threshold > 1 || top_down_threshold > 1)
     return fail("action thresholds are probabilities in [0, 1]");
+  if (tilt_move_fraction > 1) return fail("tilt_move_fraction must be in [0, 1]");
   if (max_slide_factor < 1) return fail("max_slide_factor must be >= 1");
   if (steps.min_step_fraction > 1) return fail("steps.min_step_fraction must be in [0, 1]");
   return true;

@@ -66,7 +66,10 @@ struct InferOptions {
 
   double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
   double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
-  double scene_scale_probability = 0.01;  // of the global camera-height move
+  double scene_scale_probability = 0.01;  // of the global moves (scale, tilt)
+  // Share of the global moves that turn pitch or roll with the whole scene (0: none; see
+  // docs/inference.md for why it is off by default).
+  double tilt_move_fraction = 0.0;
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;
 

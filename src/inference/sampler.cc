@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/rotation.h"
+
 namespace holistic {
 namespace {
 
@@ -128,6 +130,7 @@ bool Sampler::step(double temperature, double step_scale) {
 namespace {
 
 void scale_scene(const SceneState& from, double factor, SceneState* to) {
+  // (factor 1 is a plain copy, used to take an accepted scratch state)
   to->camera = from.camera;
   to->layout = from.layout;
   to->layout.center *= factor;
@@ -147,15 +150,41 @@ void scale_scene(const SceneState& from, double factor, SceneState* to) {
 
 }  // namespace
 
+void tilt_scene(const SceneState& from, bool roll, double delta, SceneState* to) {
+  const CameraState& c = from.camera;
+  // world_from_cam = Rx(pitch) Ry(roll) A^T, so the new camera sees world point M X where
+  // the old one saw X: M = Rx(delta) for pitch, Rx(pitch) Ry(delta) Rx(-pitch) for roll.
+  const Mat3 M = roll ? Mat3(rot_x(c.pitch_rad) * rot_y(delta) * rot_x(-c.pitch_rad)) : rot_x(delta);
+  to->camera.set(c.camera.K, c.pitch_rad + (roll ? 0.0 : delta), c.roll_rad + (roll ? delta : 0.0));
+  to->layout = from.layout;
+  for (size_t i = 0; i < from.objects.size(); ++i) {
+    to->objects[i] = from.objects[i];
+    to->objects[i].center = M * from.objects[i].center;
+  }
+  for (size_t j = 0; j < from.humans.size(); ++j) {
+    to->humans[j] = from.humans[j];
+    to->humans[j].pose.pelvis_in_world = M * from.humans[j].pose.pelvis_in_world;
+    to->humans[j].update();
+  }
+}
+
 bool Sampler::global_step(double temperature, double step_scale) {
-  const double s = options_.steps.scene_scale_log * step_scale * (0.25 + std::abs(rng_->normal()));
-  scale_scene(*state_, std::exp(s), &scratch_plus_);
-  scale_scene(*state_, std::exp(-s), &scratch_minus_);
+  // A share of the global moves tilts the camera with the scene, the rest scale it.
+  const bool tilt = options_.tilt_move_fraction > 0 && rng_->uniform() < options_.tilt_move_fraction;
+  const bool roll = tilt && rng_->uniform() < 0.5;
+  const double base = tilt ? options_.steps.camera_rad : options_.steps.scene_scale_log;
+  const double s = base * step_scale * (0.25 + std::abs(rng_->normal()));
+  auto make = [&](double amount, SceneState* to) {
+    if (tilt) tilt_scene(*state_, roll, amount, to);
+    else scale_scene(*state_, std::exp(amount), to);
+  };
+  make(s, &scratch_plus_);
+  make(-s, &scratch_minus_);
   const double e0 = model_.total(StateView(*state_));
   const double d_plus = model_.total(StateView(scratch_plus_)) - e0;
   const double d_minus = model_.total(StateView(scratch_minus_)) - e0;
   const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
-    scale_scene(*state_, std::exp(2.0 * dir * s), &scratch_twice_);
+    make(2.0 * dir * s, &scratch_twice_);
     return model_.total(StateView(scratch_twice_)) - e0;
   });
   if (sign == 0) return false;

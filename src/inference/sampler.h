@@ -15,6 +15,11 @@
 
 namespace holistic {
 
+// `from` with the camera's pitch (or roll) changed by delta (rad) and every object centre
+// and pelvis turned about the camera so each stays on the ray it was on; boxes stay
+// upright and the layout stays put. Sizes of `to` must match `from`.
+void tilt_scene(const SceneState& from, bool roll, double delta, SceneState* to);
+
 // One row of the annealing trace: the energy after an accepted proposal.
 struct TraceRow {
   int phase = 0;
@@ -49,8 +54,11 @@ class Sampler {
 
  private:
   bool step(double temperature, double step_scale);
-  // The global move: the whole scene scaled about the camera (the camera height and every
-  // depth at once, the one direction the 2D evidence cannot see). Scored in full.
+  // The global moves, scored in full: the whole scene scaled about the camera (the camera
+  // height and every depth at once, the one direction the 2D evidence cannot see), or
+  // the camera's pitch or roll turned with every object and person turned along about
+  // the camera, so their images barely move while the floor tilts under them: what
+  // tells the camera's angle is then how well everything rests on one floor.
   bool global_step(double temperature, double step_scale);
   // The Metropolis-Hastings decision for a two-direction proposal with energy changes
   // d_plus, d_minus; `beyond(dir)` gives the change one more step along dir (computed
