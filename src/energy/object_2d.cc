@@ -17,9 +17,9 @@ bool projected_rect(const YawBox& box, const Camera& camera, Rect2* rect) {
     double s, c;
     cached_sincos(box.yaw, &s, &c);
     const Mat3& R = camera.cam_from_world;
-    const Vec3 centre = R * box.center;
-    const Vec3 ax = R * Vec3(0.5 * box.size.x() * c, 0.5 * box.size.x() * s, 0.0);
-    const Vec3 ay = R * Vec3(-0.5 * box.size.y() * s, 0.5 * box.size.y() * c, 0.0);
+    const Vec3 centre = mul3(R, box.center);
+    const Vec3 ax = mul3(R, Vec3(0.5 * box.size.x() * c, 0.5 * box.size.x() * s, 0.0));
+    const Vec3 ay = mul3(R, Vec3(-0.5 * box.size.y() * s, 0.5 * box.size.y() * c, 0.0));
     const Vec3 az = R.col(2) * (0.5 * box.size.z());
     Rect2 r{INFINITY, INFINITY, -INFINITY, -INFINITY};
     bool in_front = true;

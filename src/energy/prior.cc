@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 
 double PriorTerm::size_energy(const Vec3& size, const Vec3& mean, const Vec3& std) {
@@ -50,7 +52,13 @@ double PriorTerm::factor_value(int f, const StateView& view) const {
     const YawBox& b = view.object(i);
     double e = size_energy(b.size, o.size_mean_m, o.size_std_m);
     const double s = problem_->yaw_init_std_rad;
-    if (s > 0 && std::isfinite(o.yaw_init_rad)) e += (1.0 - std::cos(4.0 * (b.yaw - o.yaw_init_rad))) / (16.0 * s * s);
+    if (s > 0 && std::isfinite(o.yaw_init_rad)) {
+      // cos 4(a - b) from memoised sines and cosines: a std::cos here was 4 % of a proposal.
+      double sa, ca, sb, cb;
+      cached_sincos(4.0 * b.yaw, &sa, &ca);
+      cached_sincos(4.0 * o.yaw_init_rad, &sb, &cb);
+      e += (1.0 - (ca * cb + sa * sb)) / (16.0 * s * s);
+    }
     return e;
   }
   const int j = i - problem_->num_objects();
