@@ -9,16 +9,7 @@ namespace holistic {
 namespace {
 
 Scene observations(int objects, int humans, std::uint64_t seed) {
-  Scene s = make_random_scene(objects, humans, seed);
-  std::erase_if(s.objects, [](const SceneObject& o) { return !o.bbox2d; });
-  for (SceneObject& o : s.objects) o.box3d.reset();
-  for (SceneHuman& h : s.humans) h.pose.reset();
-  s.layout.reset();
-  s.support.clear();
-  s.hoi.clear();
-  s.has_rotation = false;
-  s.camera.cam_from_world = level_cam_from_world();
-  return s;
+  return observations_only(make_random_scene(objects, humans, seed));
 }
 
 // Seeds whose scenes keep all 10 objects and both people in view.

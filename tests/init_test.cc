@@ -22,20 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
 
-// The observations a detector and a keypoint detector would give: 2D only (plus the
-// actions, which the pipeline treats as detector output), nothing 3D, no relations.
-Scene observations_of(const Scene& truth) {
-  Scene s = truth;
-  std::erase_if(s.objects, [](const SceneObject& o) { return !o.bbox2d; });
-  for (SceneObject& o : s.objects) o.box3d.reset();
-  for (SceneHuman& h : s.humans) h.pose.reset();
-  s.layout.reset();
-  s.support.clear();
-  s.hoi.clear();
-  s.has_rotation = false;
-  s.camera.cam_from_world = level_cam_from_world();
-  return s;
-}
+Scene observations_of(const Scene& truth) { return observations_only(truth); }
 
 double true_height(const Scene& t) { return -t.layout->bottom_z(); }
 void true_angles(const Scene& t, double* p, double* r) { pitch_roll_from_cam_from_world(t.camera.cam_from_world, p, r); }

@@ -212,6 +212,19 @@ void project_observations(Scene* s) {
   }
 }
 
+Scene observations_only(const Scene& truth) {
+  Scene s = truth;
+  std::erase_if(s.objects, [](const SceneObject& o) { return !o.bbox2d; });
+  for (SceneObject& o : s.objects) o.box3d.reset();
+  for (SceneHuman& h : s.humans) h.pose.reset();
+  s.layout.reset();
+  s.support.clear();
+  s.hoi.clear();
+  s.has_rotation = false;
+  s.camera.cam_from_world = level_cam_from_world();
+  return s;
+}
+
 Scene perturb_scene(const Scene& truth, const PerturbOptions& o) {
   Rng rng(o.seed);
   Scene s = truth;

@@ -52,4 +52,9 @@ struct PerturbOptions {
 // from); 2D observations, actions and image are kept.
 Scene perturb_scene(const Scene& truth, const PerturbOptions& options);
 
+// What a detector and a keypoint detector would give of `truth`: its 2D boxes, keypoints
+// and actions (the pipeline treats actions as detector output), K and the image size;
+// no 3D state, no relations, a level camera. Objects without a 2D box are dropped.
+Scene observations_only(const Scene& truth);
+
 }  // namespace holistic
