@@ -41,7 +41,11 @@ void BM_Proposals(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
   st.counters["accept_rate"] = static_cast<double>(sampler.stats().accepted) / sampler.stats().proposals;
 }
-BENCHMARK(BM_Proposals)->Args({5, 1})->Args({10, 2})->Args({20, 2})->Args({20, 4})->Args({100, 1})->Args({100, 4});
+// A fixed number of proposals: the chain's state, and with it the cost of a proposal,
+// changes as it runs, so letting the library pick the count (it picked 616k in one run
+// and 754k in the next) moved the figure by a third between identical binaries.
+BENCHMARK(BM_Proposals)->Args({5, 1})->Args({10, 2})->Args({20, 2})->Args({20, 4})->Args({100, 1})->Args({100, 4})
+    ->Iterations(500000);
 
 // The default four-phase schedule end to end (scene conversion and writing back included).
 void BM_FullInference(benchmark::State& st) {
