@@ -216,7 +216,7 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   EXPECT_GT(a.iou3d, 0.35);
   EXPECT_LT(a.depth, 0.2);
   // Joint inference improves on init in 2D fit and depth. Known shortfall (docs/init.md,
-  // "run"): 3D IoU ends a little below init's (0.411 vs 0.416), the yaws and the sizes of
+  // "run"): 3D IoU ends a little below init's (0.413 vs 0.416), the yaws and the sizes of
   // boxes the 2D fit does not pin drift. Strict: when the engine fixes this it fails, and
   // the check becomes EXPECT_GT like the others.
   EXPECT_GT(b.iou2d, a.iou2d);
