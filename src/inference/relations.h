@@ -1,6 +1,9 @@
 // Choosing the relations of the parse graph between sampling runs:
 //  - support (paper eq. 7): each object's parent is the argmin over the floor, the walls
-//    and the objects below it of E_o + E_height - lambda_s log p_spt(child, parent);
+//    and the objects below it of E_o + E_height - lambda_s log p_spt(child, parent),
+//    each parent also scored where a slide would rest the child on it, the prior
+//    divided by the average object's p(parent)^support_prior_lift, and no parent when
+//    even the best scores above support_none_score (docs/inference.md);
 //    a person stands on the floor, or sits on the seat of their `sit` interaction; an
 //    object held in a `read`, `call` or `hold` interaction has no support edge;
 //  - interactions (phase 2): each confident interaction action of a person is matched to
