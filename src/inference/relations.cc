@@ -26,6 +26,10 @@ int matched_object(const Problem& problem, int human, Action action) {
   return -1;
 }
 
+bool slide_in_reach(double factor, const InferOptions& options) {
+  return factor <= options.max_slide_factor && factor >= 1.0 / options.max_slide_factor;
+}
+
 // Two objects may each be the other's best parent from different slides; in each cycle
 // the member lowest now is handed to the floor or wall instead.
 void break_support_cycles(const SceneState& state, const Problem* problem, std::vector<SupportEdge>* chosen,
@@ -108,7 +112,7 @@ bool choose_support(const SceneState& state, const InferOptions& options,
                            options.support_prior_lift * std::log(categories.support_probability(unknown, parent_name));
       double score = SupportTerm::edge_energy(*problem, e, view);
       const double k = std::isfinite(top_z) ? slide_factor_to(box, top_z) : 1.0;
-      if (k != 1.0 && k <= options.max_slide_factor && k >= 1.0 / options.max_slide_factor) {
+      if (k != 1.0 && slide_in_reach(k, options)) {
         moved.box = slid(box, k);
         const double size_then = PriorTerm::size_energy(moved.box.size, obs.size_mean_m, obs.size_std_m);
         score = std::min(score, SupportTerm::edge_energy(*problem, e, StateView(state, *problem, child, moved)) +
@@ -132,7 +136,7 @@ bool choose_support(const SceneState& state, const InferOptions& options,
       // The parent's centre lies below the child's, where the child is or would rest.
       // The parent must be near, where the child is now or where a slide would put it.
       const double k = slide_factor_to(box, other.top_z());
-      const YawBox there = (k <= options.max_slide_factor && k >= 1.0 / options.max_slide_factor) ? slid(box, k) : box;
+      const YawBox there = slide_in_reach(k, options) ? slid(box, k) : box;
       auto near = [&](const YawBox& b) {
         if (std::abs(b.bottom_z() - other.top_z()) > kSupportReachM) return false;
         const double dx = b.center.x() - other.center.x(), dy = b.center.y() - other.center.y();
@@ -187,7 +191,7 @@ int settle_on_supports(const Problem& problem, const InferOptions& options, Ener
     const double top = e->parent == ParentKind::kFloor ? state->layout.bottom_z()
                                                        : state->objects[e->parent_object].top_z();
     const double k = slide_factor_to(box, top);
-    if (k == 1.0 || k > options.max_slide_factor || k < 1.0 / options.max_slide_factor) continue;
+    if (k == 1.0 || !slide_in_reach(k, options)) continue;
     moved.box = slid(box, k);
     const StateView before(*state);
     const double d = model.local(StateView(*state, problem, e->child, moved), e->child) - model.local(before, e->child);
