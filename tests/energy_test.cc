@@ -25,6 +25,7 @@ TEST(IncrementalEnergy, EveryTermMatchesFullRecomputeOnSmallScenes) {
     Problem P;
     SceneState S;
     random_problem(8, 3, seed, &P, &S);
+    P.hoi_outlier_nats = seed <= 2 ? 4.5 : 0.0;  // robust and pure Gaussian interactions
     EnergyModel model(EnergyWeights{}, HoiPriors::builtin(),
                       seed % 2 ? Object2dShape::kRect : Object2dShape::kHull);
     expect_incremental_equals_full(model, P, S, 1500, seed * 7);
@@ -182,6 +183,33 @@ TEST(HoiTerm, EnergyIsInvariantToTurningPersonAndObjectTogether) {
     EXPECT_LT(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), e + 1e-12);
     EXPECT_NEAR(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), prior.log_normalizer, 1e-9);
   }
+}
+
+TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
+  Problem P;
+  SceneState S;
+  random_problem(1, 1, 3, &P, &S);
+  P.hoi = {{0, kSit, 0}};
+  const HoiPrior& prior = HoiPriors::builtin()[kSit];
+  const HumanGeometry& g = S.humans[0];
+  const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
+  // sit: vertical variance 0.006 m^2. 0.06 m above the mean: m = 0.3 nats; 1 m: 83.3.
+  for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / 0.006}, {1.0, 0.5 / 0.006}}) {
+    S.objects[0].center = best + Vec3(0, 0, offset_m);
+    for (double c : {0.0, 4.5}) {
+      P.hoi_outlier_nats = c;
+      HoiTerm term;
+      term.bind(P, S);
+      const double expected =
+          c == 0 ? m : -std::log(std::exp(-m) + std::exp(-c));  // -log(e^-m + e^-C), by hand
+      EXPECT_NEAR(term.value(StateView(S)) - prior.log_normalizer, expected, 1e-9) << offset_m << " m, C " << c;
+    }
+  }
+  // Far off, the robust factor is C above the minimum: a wrong edge no longer pulls.
+  P.hoi_outlier_nats = 4.5;
+  HoiTerm term;
+  term.bind(P, S);
+  EXPECT_NEAR(term.value(StateView(S)) - prior.log_normalizer, 4.5, 1e-12);
 }
 
 TEST(HoiPriors, HandComputedGaussianEnergy) {

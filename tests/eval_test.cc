@@ -219,13 +219,30 @@ TEST(Metrics, JsonHasExactlyTheIssuesKeysAndNullForTheUnmeasured) {
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   std::sort(keys.begin(), keys.end());
-  EXPECT_EQ(keys, (std::vector<std::string>{"collision_m3", "depth_m", "iou2d", "iou3d", "layout_iou", "miss_rate",
+  EXPECT_EQ(keys, (std::vector<std::string>{"collision_m3", "depth_detected_m", "depth_m", "iou2d", "iou2d_detected",
+                                            "iou3d", "iou3d_detected", "layout_iou", "miss_rate", "objects_top_down",
                                             "pitch_err_deg", "pose2d_px", "pose3d_m", "roll_err_deg",
                                             "violation_m"}));
   EXPECT_NEAR(j["iou3d"].get<double>(), 1.0, 1e-9);  // a fraction, not a percentage
   EXPECT_TRUE(j["pose3d_m"].is_null());
   EXPECT_TRUE(j["layout_iou"].is_null());
   EXPECT_NE(summary_table(evaluate_scene(truth, truth)).find("1 by id"), std::string::npos);
+}
+
+TEST(Metrics, TopDownObjectsAreScoredApartFromTheDetectedOnes) {
+  Scene truth = empty_scene(), pred = empty_scene();
+  truth.objects = {object("a", "chair", Vec3(0, 3, 0), Vec3(1, 1, 1)), object("b", "cup", Vec3(2, 3, 0), Vec3(1, 1, 1))};
+  pred.objects = {truth.objects[0], object("td1", "cup", Vec3(2.5, 3, 0), Vec3(1, 1, 1))};
+  pred.objects[1].source = "top_down";
+  const EvalSums e = evaluate_scene(pred, truth);
+  EXPECT_NEAR(e.iou3d.value(), (1 + 1.0 / 3.0) / 2, 1e-9);  // both matches
+  EXPECT_NEAR(e.top_down_iou3d.value(), 1.0 / 3.0, 1e-9);   // the top-down one
+  EXPECT_NEAR(e.iou3d.without(e.top_down_iou3d).value(), 1.0, 1e-9);
+  EXPECT_EQ(e.iou2d.without(e.top_down_iou2d).n, 1);
+  EXPECT_NEAR(e.depth_m.without(e.top_down_depth_m).value(), 0.0, 1e-12);
+  const nlohmann::json j = summary_json(e);
+  EXPECT_NEAR(j["iou3d_detected"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(j["objects_top_down"].get<long>(), 1);
 }
 
 TEST(Metrics, SumsMergePerObjectNotPerScene) {
@@ -270,11 +287,12 @@ TEST(Bench, FullModelBeatsItsInitialStateOnTables1And2) {
   const EvalSums& init = bench20().total[kInitialState];
   const EvalSums& full = bench20().total[kFullModel];
   std::cout << bench_tables(bench20());
-  EXPECT_GT(full.iou2d.value(), init.iou2d.value());
-  EXPECT_GT(full.iou3d.value(), init.iou3d.value());
+  // Over the detected objects, which both states hold (top-down ones only the result has).
+  EXPECT_GT(full.iou2d.without(full.top_down_iou2d).value(), init.iou2d.value());
+  EXPECT_GT(full.iou3d.without(full.top_down_iou3d).value(), init.iou3d.value());
   EXPECT_LT(full.pose2d_px.value(), init.pose2d_px.value());
   EXPECT_LT(full.pose3d_m.value(), init.pose3d_m.value());
-  EXPECT_LT(full.depth_m.value(), init.depth_m.value());
+  EXPECT_LT(full.depth_m.without(full.top_down_depth_m).value(), init.depth_m.value());
 }
 
 TEST(Bench, InteractionsHelpInteractedObjectsAndInteractingPeople) {

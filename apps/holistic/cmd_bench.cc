@@ -45,7 +45,7 @@ std::string per_scene_csv(const BenchResult& r) {
   std::ostringstream out;
   out.precision(6);
   out << "scene,variant,iou2d,iou3d,depth_m,pose3d_m,pose2d_px,miss_rate,violation_m,collision_m3,"
-         "energy_result,energy_truth\n";
+         "energy_result,energy_truth,iou2d_detected,iou3d_detected,depth_detected_m,objects_top_down\n";
   for (const SceneBench& s : r.scenes)
     for (int v = 0; v < kNumVariants; ++v) {
       const EvalSums& e = s.sums[v];
@@ -55,7 +55,8 @@ std::string per_scene_csv(const BenchResult& r) {
         out << ',' << m->value();
       if (r.diagnosed && v != kInitialState) out << ',' << s.energy[v].result_total << ',' << s.energy[v].truth_total;
       else out << ",,";
-      out << '\n';
+      out << ',' << e.iou2d.without(e.top_down_iou2d).value() << ',' << e.iou3d.without(e.top_down_iou3d).value()
+          << ',' << e.depth_m.without(e.top_down_depth_m).value() << ',' << e.top_down_iou3d.n << '\n';
     }
   return out.str();
 }

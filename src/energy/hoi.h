@@ -1,6 +1,13 @@
 // Interaction energy (paper eq. 4): for each HOI edge (person, action, object),
 // K = -log N3(offset; mu_a, Sigma_a) of the offset from the action's key joint to the
 // object's centre in the person's frame (hoi_prior.h).
+//
+// With problem.hoi_outlier_nats = C > 0 the factor is robust: with m = K - K_min (half
+// the squared Mahalanobis distance), it is K_min - log(exp(-m) + exp(-C)), the Gaussian
+// near the mean and flat (K_min + C) far from it. An edge is a hypothesis (a detected
+// action, matched to the nearest object of a fitting category), and a wrong one, with a
+// hand-held prior of a few centimetres, would otherwise cost hundreds of nats and drag
+// an object across the room, away from its detection, into a hand.
 #pragma once
 
 #include "energy/hoi_prior.h"

@@ -79,6 +79,9 @@ struct Problem {
   double layout_wall_std_m = 0.3;  // how far (1 sigma) a wall may stray from it
   double yaw_init_std_rad = 0.3;   // how far (1 sigma) an object's yaw may stray from
                                    // ObjectObservation::yaw_init_rad (0: no such prior)
+  // Nats above its Gaussian's minimum at which an interaction factor levels off (0: the
+  // paper's pure Gaussian); see hoi.h. 4.5 nats is 3 standard deviations.
+  double hoi_outlier_nats = 4.5;
   // Object and human nodes the sampler may move (all of them unless a phase holds some
   // still); see reset_movable().
   std::vector<NodeId> movable;

@@ -84,6 +84,7 @@ double scene_energy(const Scene& scene, const InferOptions& options, TermValues*
   // lone document does not have; its own would score 0 for every scene alike.
   c.problem.has_layout_observation = false;
   c.problem.yaw_init_std_rad = 0;
+  c.problem.hoi_outlier_nats = options.hoi_outlier_nats;
   EnergyModel model(options.weights, HoiPriors::builtin(),
                     options.objects_2d_hull ? Object2dShape::kHull : Object2dShape::kRect);
   if (!options.use_physics) {

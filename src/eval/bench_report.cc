@@ -1,6 +1,7 @@
 // The benchmark's tables (bench.h), laid out like the paper's Tables 1-3.
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "eval/bench.h"
 
@@ -42,15 +43,22 @@ std::string bench_tables(const BenchResult& r) {
   const EvalSums& full = r.total[kFullModel];
   const EvalSums& no_hoi = r.total[kWithoutHoi];
   const EvalSums& no_phy = r.total[kWithoutPhysics];
-  std::snprintf(line, sizeof line,
-                "Table 1. 3D scene reconstruction (%d scenes, %ld objects matched of %ld; initial state vs full model)\n",
-                init.scenes, init.iou3d.n, init.truth_objects);
-  out += line;
-  out += "                      2D IoU (%)   3D IoU (%)   Depth (m)\n";
-  for (auto [name, s] : {std::pair{"initial state", &init}, {"full model", &full}}) {
-    std::snprintf(line, sizeof line, "  %-18s %10s   %10s   %9s\n", name, fmt("%.1f", 100 * s->iou2d.value()).c_str(),
-                  fmt("%.1f", 100 * s->iou3d.value()).c_str(), fmt("%.3f", s->depth_m.value()).c_str());
+  out += "Table 1. 3D scene reconstruction (" + std::to_string(init.scenes) + " scenes, " +
+         std::to_string(init.truth_objects) + " truth objects; initial state vs full model)\n";
+  out += "                      2D IoU (%)   3D IoU (%)   Depth (m)   matched\n";
+  auto table1_row = [&](const char* name, const Mean& iou2d, const Mean& iou3d, const Mean& depth) {
+    std::snprintf(line, sizeof line, "  %-18s %10s   %10s   %9s   %7ld\n", name, fmt("%.1f", 100 * iou2d.value()).c_str(),
+                  fmt("%.1f", 100 * iou3d.value()).c_str(), fmt("%.3f", depth.value()).c_str(), iou3d.n);
     out += line;
+  };
+  // Detected objects only: the set both states hold, so the rows compare like with like.
+  for (auto [name, s] : {std::pair{"initial state", &init}, {"full model", &full}})
+    table1_row(name, s->iou2d.without(s->top_down_iou2d), s->iou3d.without(s->top_down_iou3d),
+               s->depth_m.without(s->top_down_depth_m));
+  if (full.top_down_iou3d.n > 0) {
+    table1_row("+ top-down found", full.top_down_iou2d, full.top_down_iou3d, full.top_down_depth_m);
+    out += "  (rows 1-2: the detected objects; row 3: objects the detector missed that inference\n"
+           "  sampled top-down, matched to a truth object, which the initial state does not have)\n";
   }
   std::snprintf(line, sizeof line, "\nTable 2. Global 3D pose estimation (%ld people; initial state vs full model)\n",
                 init.pose3d_m.n);

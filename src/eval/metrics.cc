@@ -40,7 +40,9 @@ void EvalSums::merge(const EvalSums& o) {
                       {&pose3d_m, &o.pose3d_m}, {&pose2d_px, &o.pose2d_px}, {&miss, &o.miss},
                       {&violation_m, &o.violation_m}, {&collision_m3, &o.collision_m3},
                       {&layout_iou, &o.layout_iou}, {&pitch_err_deg, &o.pitch_err_deg},
-                      {&roll_err_deg, &o.roll_err_deg}})
+                      {&roll_err_deg, &o.roll_err_deg},
+                      {&top_down_iou2d, &o.top_down_iou2d}, {&top_down_iou3d, &o.top_down_iou3d},
+                      {&top_down_depth_m, &o.top_down_depth_m}})
     a->merge(*b);
   for (int t = 0; t < kNumInteractions; ++t) {
     type_iou3d[t].merge(o.type_iou3d[t]);
@@ -77,12 +79,21 @@ EvalSums evaluate_scene(const Scene& pred, const Scene& truth, const EvalOptions
     const auto& t = truth.objects[i].box3d;
     const auto& p = pred.objects[j].box3d;
     if (!t || !p) continue;
+    const bool top_down = pred.objects[j].source == "top_down";
     object_iou[i] = iou3d(*p, *t);
+    const double depth = std::abs(p->center.norm() - t->center.norm());
     s.iou3d.add(object_iou[i]);
-    s.depth_m.add(std::abs(p->center.norm() - t->center.norm()));
+    s.depth_m.add(depth);
+    if (top_down) {
+      s.top_down_iou3d.add(object_iou[i]);
+      s.top_down_depth_m.add(depth);
+    }
     const Rect2 truth_box = truth.objects[i].bbox2d ? *truth.objects[i].bbox2d
                                                      : projected_rect(*t, truth.camera, frame);
-    if (truth_box.valid()) s.iou2d.add(rect_iou(projected_rect(*p, pred.camera, frame), truth_box));
+    if (!truth_box.valid()) continue;
+    const double iou = rect_iou(projected_rect(*p, pred.camera, frame), truth_box);
+    s.iou2d.add(iou);
+    if (top_down) s.top_down_iou2d.add(iou);
   }
 
   // People.
@@ -179,7 +190,11 @@ nlohmann::json summary_json(const EvalSums& s) {
           {"pose2d_px", num(s.pose2d_px)},   {"miss_rate", num(s.miss)},
           {"violation_m", num(s.violation_m)}, {"collision_m3", num(s.collision_m3)},
           {"layout_iou", num(s.layout_iou)}, {"pitch_err_deg", num(s.pitch_err_deg)},
-          {"roll_err_deg", num(s.roll_err_deg)}};
+          {"roll_err_deg", num(s.roll_err_deg)},
+          {"iou2d_detected", num(s.iou2d.without(s.top_down_iou2d))},
+          {"iou3d_detected", num(s.iou3d.without(s.top_down_iou3d))},
+          {"depth_detected_m", num(s.depth_m.without(s.top_down_depth_m))},
+          {"objects_top_down", s.top_down_iou3d.n}};
 }
 
 std::string summary_table(const EvalSums& s) {
@@ -200,6 +215,11 @@ std::string summary_table(const EvalSums& s) {
   add("objects: 2D IoU", s.iou2d, 100, "%");
   add("objects: 3D IoU", s.iou3d, 100, "%");
   add("objects: depth error", s.depth_m, 1, "m");
+  if (s.top_down_iou3d.n > 0) {  // the detector missed these; the rest compare with an initial state
+    add("  sampled top-down: 2D IoU", s.top_down_iou2d, 100, "%");
+    add("  sampled top-down: 3D IoU", s.top_down_iou3d, 100, "%");
+    add("  sampled top-down: depth", s.top_down_depth_m, 1, "m");
+  }
   add("people: 3D pose error", s.pose3d_m, 1, "m");
   add("people: 2D pose error", s.pose2d_px, 1, "px");
   add("interactions: miss rate", s.miss, 100, "%");

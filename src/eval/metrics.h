@@ -52,6 +52,8 @@ struct Mean {
     n += o.n;
   }
   double value() const { return n > 0 ? sum / n : NAN; }
+  // This mean without the values of `part`, a mean over a subset of the same values.
+  Mean without(const Mean& part) const { return {sum - part.sum, n - part.n}; }
 };
 
 // Sums of every metric, over one scene or many (merge), so a folder and the benchmark
@@ -63,6 +65,11 @@ struct EvalSums {
                      // image) with the truth's 2D box, in [0, 1]
   Mean iou3d;        // per matched truth object, [0, 1]
   Mean depth_m;      // per matched truth object: | |c_pred| - |c_truth| |, camera at the origin
+  // The same three over the truth objects matched to a prediction sampled top-down
+  // (source "top_down": missed by the detector, found by inference). `iou2d.without(
+  // top_down_iou2d)` is the mean over the detected objects, the set an initial state and
+  // its result share, so the two compare like with like.
+  Mean top_down_iou2d, top_down_iou3d, top_down_depth_m;
   Mean pose3d_m;     // per matched person: mean joint distance, world frame, no alignment
   Mean pose2d_px;    // per matched person: mean pixel distance of the predicted joints
                      // (predicted camera) to the truth's (truth camera), joints in view
@@ -88,7 +95,9 @@ EvalSums evaluate_scene(const Scene& pred, const Scene& truth, const EvalOptions
 
 // The flat JSON object of the issue: iou2d, iou3d, depth_m, pose3d_m, pose2d_px,
 // miss_rate, violation_m, collision_m3, layout_iou, pitch_err_deg, roll_err_deg (IoUs and
-// the miss rate as fractions; null where nothing was measured).
+// the miss rate as fractions; null where nothing was measured), and iou2d_detected,
+// iou3d_detected, depth_detected_m (the same over the detected objects alone) with
+// objects_top_down (how many matches were sampled top-down).
 nlohmann::json summary_json(const EvalSums& sums);
 // The same as a readable table, with the matching counts and the per-type breakdown.
 std::string summary_table(const EvalSums& sums);

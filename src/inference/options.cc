@@ -48,6 +48,7 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("steps.scene_scale_log", o.steps.scene_scale_log);
   fn("steps.slide_log", o.steps.slide_log);
   fn("top_down_threshold", o.top_down_threshold);
+  fn("hoi_outlier_nats", o.hoi_outlier_nats);
 }
 
 template <typename Options, typename Fn>

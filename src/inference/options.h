@@ -63,6 +63,9 @@ struct InferOptions {
   double hoi_match_radius_m = 1.0;   // farthest object centre from the prior's best
                                      // place that a match accepts ("or none")
   double top_down_threshold = 0.6;   // action probability for phase 4 sampling
+  // Where an interaction factor levels off, in nats above its minimum (0: the paper's
+  // pure Gaussian; 4.5: at 3 standard deviations); see energy/hoi.h.
+  double hoi_outlier_nats = 4.5;
 
   double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
   double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
