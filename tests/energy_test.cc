@@ -195,7 +195,8 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
   const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
   // sit: vertical variance 0.006 m^2. 0.06 m above the mean: m = 0.3 nats; 1 m: 83.3.
   for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / 0.006}, {1.0, 0.5 / 0.006}}) {
-    S.objects[0].center = best + Vec3(0, 0, offset_m);
+    S.objects[0].center = prior.center_for_anchor(best + Vec3(0, 0, offset_m), S.objects[0].size.z(),
+                                                  P.objects[0].seat_height_fraction);
     for (double c : {0.0, 4.5}) {
       P.hoi_outlier_nats = c;
       HoiTerm term;
@@ -210,6 +211,38 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
   HoiTerm term;
   term.bind(P, S);
   EXPECT_NEAR(term.value(StateView(S)) - prior.log_normalizer, 4.5, 1e-12);
+}
+
+TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
+  const HoiPrior& sit = HoiPriors::builtin()[kSit];
+  ASSERT_EQ(sit.anchor, HoiPrior::Anchor::kSeat);
+  // A 0.85 m chair (seat at 0.45 / 0.85 of its height) and a 0.75 m bar stool (sat on at
+  // its top), bottoms at z = -1.2: seats at -0.75 and -0.45 m.
+  const YawBox chair{Vec3(1, 2, -1.2 + 0.425), Vec3(0.5, 0.5, 0.85), 0};
+  const YawBox stool{Vec3(1, 2, -1.2 + 0.375), Vec3(0.4, 0.4, 0.75), 0};
+  EXPECT_NEAR(sit.anchor_of(chair, 0.45 / 0.85).z(), -0.75, 1e-12);
+  EXPECT_NEAR(sit.anchor_of(stool, 1.0).z(), -0.45, 1e-12);
+  EXPECT_NEAR(sit.anchor_of(stool, 1.0).x(), 1.0, 1e-12);
+  // center_for_anchor inverts anchor_of.
+  EXPECT_NEAR((sit.center_for_anchor(sit.anchor_of(stool, 1.0), 0.75, 1.0) - stool.center).norm(), 0, 1e-12);
+  // A person sitting on either, pelvis 0.1 m above the seat: the same (least) energy.
+  for (auto [seat, f] : {std::pair{chair, 0.45 / 0.85}, {stool, 1.0}}) {
+    HumanPose p;
+    p.yaw = 0.7;
+    const Vec3 seat_point = sit.anchor_of(seat, f);
+    p.pelvis_in_world = seat_point - Vec3(std::cos(0.7) * 0.08, std::sin(0.7) * 0.08, -0.10);
+    const HumanGeometry g = HumanGeometry::from_pose(p);
+    EXPECT_NEAR(sit.energy(g.joints, p.yaw, seat_point), sit.log_normalizer, 1e-9);
+  }
+  // Anchors survive the JSON round trip; a bad one is refused with its path.
+  EXPECT_EQ(HoiPriors::from_json_text(HoiPriors::builtin().to_json_text())[kSit].anchor, HoiPrior::Anchor::kSeat);
+  try {
+    HoiPriors::from_json_text(R"({"actions": {"sit": {"key_joints": [0], "anchor": "top", "mean_m": [0,0,0],
+        "cov_m2": [[1,0,0],[0,1,0],[0,0,1]]}}})");
+    ADD_FAILURE() << "an unknown anchor was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/actions/sit/anchor"), std::string::npos) << e.what();
+  }
 }
 
 TEST(HoiPriors, HandComputedGaussianEnergy) {

@@ -86,6 +86,9 @@ HoiPriors HoiPriors::from_json_text(std::string_view text) {
       }
       if (p.key_joints.empty()) fail(path + "/key_joints", "empty");
       p.nearest = entry.value("combine", std::string("mean")) == "nearest";
+      const std::string anchor = entry.value("anchor", std::string("center"));
+      if (anchor != "center" && anchor != "seat") fail(path + "/anchor", "must be \"center\" or \"seat\"");
+      p.anchor = anchor == "seat" ? HoiPrior::Anchor::kSeat : HoiPrior::Anchor::kCenter;
       const auto mean = entry.at("mean_m").get<std::vector<double>>();
       const auto cov = entry.at("cov_m2").get<std::vector<std::vector<double>>>();
       if (mean.size() != 3) fail(path + "/mean_m", "needs 3 numbers");
@@ -118,6 +121,7 @@ std::string HoiPriors::to_json_text() const {
     nlohmann::json e;
     e["key_joints"] = p.key_joints;
     e["combine"] = p.nearest ? "nearest" : "mean";
+    e["anchor"] = p.anchor == HoiPrior::Anchor::kSeat ? "seat" : "center";
     e["mean_m"] = {p.mean_m.x(), p.mean_m.y(), p.mean_m.z()};
     nlohmann::json cov = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) cov.push_back({p.cov_m2(r, 0), p.cov_m2(r, 1), p.cov_m2(r, 2)});

@@ -1,6 +1,7 @@
 // Interaction priors (paper eq. 4-5): per action, a 3D Gaussian over the offset from the
-// person's key joint to the object's centre, expressed in the person's own frame
-// (+x forward, +y left, +z up; metres), so it does not change when the person turns.
+// person's key joint to the object's centre (sit: to its seat, see Anchor), expressed in
+// the person's own frame (+x forward, +y left, +z up; metres), so it does not change when
+// the person turns.
 // Shipped as data/hoi_priors.json (compiled in); `holistic learn` can refit it.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "geometry/box.h"
 #include "geometry/types.h"
 #include "scene/actions.h"
 #include "scene/skeleton.h"
@@ -19,7 +21,15 @@ struct HoiPrior {
   Action action = kSit;
   std::vector<int> key_joints;  // H36M joint indices
   bool nearest = false;         // true: the nearest key joint counts; false: their mean
-  Vec3 mean_m = Vec3::Zero();   // offset object centre - key point, person frame
+  Vec3 mean_m = Vec3::Zero();   // offset object anchor - key point, person frame
+  // The object's point the offset measures to ("anchor" in the JSON). kCenter: the box
+  // centre. kSeat: where one sits, the centre raised or lowered to the seat surface
+  // (bottom + ObjectObservation::seat_height_fraction x height), so that one offset fits
+  // chairs, stools, benches and beds alike: a sitter's pelvis is a fixed 0.1 m above the
+  // seat, while the box centre lies anywhere from 0.1 m (a chair, whose box holds the
+  // backrest) to 0.5 m (a bar stool) below it.
+  enum class Anchor { kCenter, kSeat };
+  Anchor anchor = Anchor::kCenter;
   Mat3 cov_m2 = Mat3::Identity() * 0.01;
   std::vector<std::string> categories;  // object categories the action pairs with
 
@@ -28,12 +38,24 @@ struct HoiPrior {
   double log_normalizer = 0.0;  // log((2 pi)^3 det cov) / 2
   void finalize();
 
+  // The anchor point of a box (world frame, metres); seat_height_fraction as in
+  // ObjectObservation.
+  Vec3 anchor_of(const YawBox& box, double seat_height_fraction) const {
+    if (anchor == Anchor::kCenter) return box.center;
+    return Vec3(box.center.x(), box.center.y(), box.bottom_z() + seat_height_fraction * box.size.z());
+  }
+  // The centre of a box of height `height_m` whose anchor point is `anchor_point`.
+  Vec3 center_for_anchor(const Vec3& anchor_point, double height_m, double seat_height_fraction) const {
+    if (anchor == Anchor::kCenter) return anchor_point;
+    return anchor_point - Vec3(0, 0, (seat_height_fraction - 0.5) * height_m);
+  }
+
   // -log N(offset; mean, cov) for an offset in the person frame.
   double energy(const Vec3& offset_in_person) const;
-  // The interaction energy K of a person (world joints, yaw) with an object centre.
+  // The interaction energy K of a person (world joints, yaw) with an object's anchor point.
   double energy(const Joints3& joints_in_world, double person_yaw,
-                const Vec3& object_center_in_world) const;
-  // The object centre that minimises the energy (the mean offset placed in the world).
+                const Vec3& object_anchor_in_world) const;
+  // The anchor point that minimises the energy (the mean offset placed in the world).
   Vec3 best_center(const Joints3& joints_in_world, double person_yaw) const;
 };
 

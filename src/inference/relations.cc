@@ -226,8 +226,9 @@ int match_interactions(const SceneState& state, const InferOptions& options,
       const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
       for (int i = 0; i < problem->num_objects(); ++i) {
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
-        if ((state.objects[i].center - best).norm() > options.hoi_match_radius_m) continue;
-        const double k = prior.energy(g.joints, g.pose.yaw, state.objects[i].center);
+        const Vec3 anchor = prior.anchor_of(state.objects[i], problem->objects[i].seat_height_fraction);
+        if ((anchor - best).norm() > options.hoi_match_radius_m) continue;
+        const double k = prior.energy(g.joints, g.pose.yaw, anchor);
         candidates.push_back({k, h, action, i});
       }
     }
@@ -266,13 +267,14 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       const int cat = categories.find(priors[action].categories.front());
       const Category& c = categories[cat];
       const HumanGeometry& g = state->humans[h];
-      YawBox box;
-      box.center = priors[action].best_center(g.joints, g.pose.yaw);
-      box.size = c.size_mean_m;
-      box.yaw = g.pose.yaw;
       ObjectObservation obs;
       obs.category = cat;
       set_category_priors(c, &obs);
+      YawBox box;
+      box.size = c.size_mean_m;
+      box.center = priors[action].center_for_anchor(priors[action].best_center(g.joints, g.pose.yaw), box.size.z(),
+                                                    obs.seat_height_fraction);
+      box.yaw = g.pose.yaw;
       obs.score = problem->humans[h].actions[a];
       // Objects come before humans in the node numbering; appending an object shifts
       // the human nodes, which is why the caller rebinds and re-chooses support next.
