@@ -27,6 +27,7 @@ function(holistic_test module)
 endfunction()
 
 holistic_test(geometry)
+holistic_named_test(geometry_camera geometry)
 holistic_test(scene)
 holistic_test(energy)
 holistic_test(inference holistic_synth)

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "energy/object_2d.h"
 #include "energy/prior.h"
 
 // The per-hypothesis box fit of step 2 (object_init.h): Levenberg-Marquardt on the
@@ -202,23 +203,8 @@ bool ObjectInitOptions::validate(std::string* error) const {
 
 
 bool projected_rect(const YawBox& box, const Camera& camera, int w, int h, Rect2* rect) {
-  Rect2 r{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  bool in_front = true;
-  for (const Vec3& c : box.corners()) {
-    const Vec3 x = camera.cam_from_world * c;
-    if (!(x.z() >= Camera::kNearM)) {
-      in_front = false;
-      break;
-    }
-    const Vec2 uv = camera.project_cam(x);
-    r = {std::min(r.x1, uv.x()), std::min(r.y1, uv.y()), std::max(r.x2, uv.x()), std::max(r.y2, uv.y())};
-  }
-  if (!in_front) {
-    ConvexPolygon hull;
-    projected_hull(box, camera, &hull);
-    if (hull.empty()) return false;
-    r = bounding_rect(hull);
-  }
+  Rect2 r;
+  if (!holistic::projected_rect(box, camera, &r)) return false;  // the energy's, uncut
   // A detector reports the visible part of an object cut by the image border.
   if (w > 0 && h > 0) {
     r = {std::clamp(r.x1, 0.0, double(w)), std::clamp(r.y1, 0.0, double(h)),
