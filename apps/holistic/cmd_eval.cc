@@ -88,7 +88,10 @@ Runner register_eval(CLI::App& app) {
       "IoU (people: on mean joint distance), then by centre distance for objects of the same\n"
       "category; the table says how many were matched each way. JSON keys: iou2d, iou3d, depth_m,\n"
       "pose3d_m, pose2d_px, miss_rate, violation_m, collision_m3, layout_iou, pitch_err_deg,\n"
-      "roll_err_deg (IoUs and the miss rate as fractions, null where nothing was measured).\n"
+      "roll_err_deg (IoUs and the miss rate as fractions, null where nothing was measured);\n"
+      "iou2d_detected, iou3d_detected, depth_detected_m: the same without objects sampled\n"
+      "top-down (source \"top_down\"), to compare a result with the state it started from;\n"
+      "objects_top_down: how many matches were sampled top-down.\n"
       "Examples: holistic eval out.json gt.json --json\n"
       "          holistic eval --folder bench-scenes --pred init.json");
   return [a]() { return run_eval(*a); };
