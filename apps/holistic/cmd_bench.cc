@@ -217,6 +217,8 @@ Runner register_bench(CLI::App& app) {
   app.footer(
       "Variants: the initial state (init.json as is), the full model, w/o HOI (no interaction\n"
       "energy, matching or top-down sampling) and w/o physics (no support or collision energy).\n"
+      "Table 1 compares the detected objects, which every variant holds; objects the detector\n"
+      "missed and inference sampled top-down are scored on a row of their own.\n"
       "Results are the same for the same seeds whatever the number of threads.\n"
       "Example: holistic bench --count 200 --seed 1 --diagnose");
   return [a]() { return run_bench_command(*a); };
