@@ -156,8 +156,12 @@ TEST(Synth, PeopleDoRealisticActionsNextToTheirObjects) {
         for (const HoiRelation& r : s.hoi) found = found || (r.human == h.id && r.action == label);
         EXPECT_TRUE(found) << h.id << " " << label;
       }
-      if (h.actions.count("sit_at")) EXPECT_TRUE(h.actions.count("sit"));
-      if (h.actions.count("use_laptop")) EXPECT_TRUE(h.actions.count("sit_at"));
+      if (h.actions.count("sit_at")) {
+        EXPECT_TRUE(h.actions.count("sit"));
+      }
+      if (h.actions.count("use_laptop")) {
+        EXPECT_TRUE(h.actions.count("sit_at"));
+      }
     }
   }
   for (const char* a : {"sit", "sit_at", "use_laptop", "read", "call", "hold"}) EXPECT_GT(seen[a], 0) << a;
@@ -188,7 +192,9 @@ TEST(Synth, ObservationsHoldOnly2dAndTheInitialStateIsPerturbed) {
       EXPECT_EQ(init.objects[i].bbox2d->x1, obs.objects[i].bbox2d->x1);
       ASSERT_TRUE(init.objects[i].box3d.has_value());
       const int t = sc.truth.find_object(init.objects[i].id);
-      if (t >= 0) EXPECT_GT((init.objects[i].box3d->center - sc.truth.objects[t].box3d->center).norm(), 1e-6);
+      if (t >= 0) {
+        EXPECT_GT((init.objects[i].box3d->center - sc.truth.objects[t].box3d->center).norm(), 1e-6);
+      }
     }
   }
 }
@@ -246,10 +252,12 @@ TEST(Synth, WrittenScenesReadBackAsTheyWereGenerated) {
                                     {"gt.json", &s.truth}}) {
     const Scene back = read_scene_file(dir + "/" + s.name + "/" + file);
     EXPECT_EQ(scene_to_json(back).dump(), scene_to_json(*scene).dump()) << file;
-    for (size_t j = 0; j < back.humans.size(); ++j)
-      if (back.humans[j].pose)
-        for (int k = 0; k < kNumJoints; ++k)  // exactly, not to the last digit printed
-          ASSERT_EQ(back.humans[j].pose->joint_local[k], scene->humans[j].pose->joint_local[k]) << file;
+    for (size_t j = 0; j < back.humans.size(); ++j) {
+      if (!back.humans[j].pose) continue;
+      for (int k = 0; k < kNumJoints; ++k) {  // exactly, not to the last digit printed
+        ASSERT_EQ(back.humans[j].pose->joint_local[k], scene->humans[j].pose->joint_local[k]) << file;
+      }
+    }
   }
   // Inference from the file equals inference from memory.
   InferOptions io;
