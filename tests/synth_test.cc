@@ -243,6 +243,45 @@ TEST(Synth, DetectorMissesSmallObjectsMoreAndNoiseSettingsTakeEffect) {
   }
 }
 
+TEST(Synth, ModalBoxesBoundTheVisiblePartAndHiddenObjectsAreMissed) {
+  SynthOptions amodal;
+  amodal.detection = {0, 0, 0, 24, 120, 0, 0, 0, 0};  // no jitter, no misses, no false boxes
+  SynthOptions modal = amodal;
+  modal.detection.modal = true;
+  int detected = 0, cut = 0, hidden = 0, cut_from_below = 0;
+  for (int k = 0; k < 30; ++k) {
+    const SynthScene a = generate_scene(amodal, k), m = generate_scene(modal, k);
+    ASSERT_EQ(scene_to_json(a.truth).dump(), scene_to_json(m.truth).dump());  // the same scene
+    for (const SceneObject& t : m.truth.objects) {
+      // Amodal and without misses, every object in view is seen but the ones under 2 px.
+      if (!t.bbox2d || a.observations.find_object(t.id) < 0) continue;
+      const int i = m.observations.find_object(t.id);
+      if (i < 0) {
+        ++hidden;
+        continue;
+      }
+      ++detected;
+      const Rect2& box = *m.observations.objects[i].bbox2d;
+      const Rect2& full = *t.bbox2d;
+      // Inside the whole projection (rounded to 1e-3 px), and within a grid cell of it
+      // when nothing hides a side.
+      EXPECT_GE(box.x1, full.x1 - 1e-3);
+      EXPECT_GE(box.y1, full.y1 - 1e-3);
+      EXPECT_LE(box.x2, full.x2 + 1e-3);
+      EXPECT_LE(box.y2, full.y2 + 1e-3);
+      if (box.area() < 0.9 * full.area()) ++cut;
+      if (box.y2 < full.y2 - 0.1 * full.height()) ++cut_from_below;
+    }
+  }
+  std::printf("[modal detections, 30 scenes] %d seen (%d cut by more than 10 %% of their area, %d from below), "
+              "%d hidden and missed\n", detected, cut, cut_from_below, hidden);
+  ASSERT_GT(detected, 100);
+  EXPECT_GT(cut, detected / 20);         // furniture behind furniture, things behind people
+  EXPECT_GT(cut_from_below, 5);          // a table's legs behind the chairs in front of it
+  EXPECT_GT(hidden, 0);                  // a phone inside a fist, a cup behind a laptop
+  EXPECT_LT(hidden, detected / 5);
+}
+
 TEST(Synth, WrittenScenesReadBackAsTheyWereGenerated) {
   const std::string dir = testing::TempDir() + "/synth_test_out";
   std::filesystem::remove_all(dir);

@@ -26,6 +26,7 @@ struct BenchArgs {
   std::string folder, config, per_scene, save;
   bool json = false, diagnose = false;
   bool from_observations = false;
+  bool modal = false;
 };
 
 // The initial state `holistic run` would start inference from: init on the 2D
@@ -105,6 +106,7 @@ int run_bench_command(const BenchArgs& a) {
   std::vector<std::filesystem::path> dirs;
   SynthOptions synth;
   synth.seed = a.seed;
+  synth.detection.modal = a.modal;
   if (!a.folder.empty()) {
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(a.folder, ec))
@@ -206,6 +208,9 @@ Runner register_bench(CLI::App& app) {
   app.add_flag("--from-observations", a->from_observations,
                "Start from `holistic init` on the 2D observations (obs.json) instead of the perturbed truth "
                "(init.json): the full model is then what `holistic run` returns");
+  app.add_flag("--modal", a->modal,
+               "Generated scenes with modal detections (the visible part of each object, as real detectors "
+               "report; see holistic synth --modal) instead of the whole projection");
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");

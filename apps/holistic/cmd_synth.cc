@@ -80,6 +80,9 @@ Runner register_synth(CLI::App& app) {
   app.add_option("--keypoint-px", d.keypoint_px, "Std of keypoint noise, pixels (3)");
   app.add_option("--keypoint-missing", d.keypoint_missing, "Probability that a visible joint is missing (0.05)");
   app.add_option("--action-noise", d.action_noise, "Probability of a missed or a wrong action label (0.05)");
+  app.add_flag("--modal", d.modal,
+               "Modal boxes: each detection bounds the object's visible part (what no nearer object or "
+               "person hides); objects under 10 % visible are missed. Default: the whole projection");
   app.add_option("--init-noise", a->init_scale, "Scale of the rough 3D state's noise (1 = the defaults)");
   app.add_option("--camera-noise", a->options.init.camera_angle_rad,
                  "Std of the rough state's pitch and roll, rad (0.02; before --init-noise scaling)");

@@ -6,6 +6,9 @@
 // setting, or missing one object, does not reshuffle the noise of the others.
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "scene/actions.h"
 #include "synth/room.h"
@@ -35,6 +38,93 @@ int poisson(double mean, Rng& rng) {
     ++k;
   }
   return k;
+}
+
+// Distance along the ray (origin at the camera, unit direction d, world frame) at which
+// it enters `box`, or infinity when it misses it.
+double ray_entry(const Vec3& d, const YawBox& box) {
+  const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+  const Vec3 o = -box.center;  // the camera, relative to the centre
+  const Vec3 ol(c * o.x() + s * o.y(), -s * o.x() + c * o.y(), o.z());
+  const Vec3 dl(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
+  double t0 = 0.0, t1 = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    const double half = 0.5 * box.size[k];
+    if (std::abs(dl[k]) < 1e-12) {
+      if (std::abs(ol[k]) > half) return INFINITY;
+      continue;
+    }
+    double a = (-half - ol[k]) / dl[k], b = (half - ol[k]) / dl[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return INFINITY;
+  }
+  return t0;
+}
+
+// What occludes: every object's box but a table's or desk's, whose legs hide little, so
+// only their top slab counts; objects inside a container (a book on a shelf) are seen
+// through its open front; and every person's body boxes.
+struct Occluders {
+  std::vector<YawBox> boxes;
+  std::vector<int> owner;  // object index, or -1 for a person
+};
+
+Occluders occluders_of(const Scene& truth) {
+  static const std::set<std::string> kOpenBelow = {"table", "desk", "coffee_table", "dining_table"};
+  Occluders o;
+  for (int i = 0; i < static_cast<int>(truth.objects.size()); ++i) {
+    if (!truth.objects[i].box3d) continue;
+    YawBox b = *truth.objects[i].box3d;
+    if (kOpenBelow.count(truth.objects[i].label) && b.size.z() > 0.1) {
+      b.center.z() = b.top_z() - 0.05;
+      b.size.z() = 0.1;
+    }
+    o.boxes.push_back(b);
+    o.owner.push_back(i);
+  }
+  for (const SceneHuman& h : truth.humans) {
+    if (!h.pose) continue;
+    for (const YawBox& part : HumanGeometry::from_pose(*h.pose).parts) {
+      o.boxes.push_back(part);
+      o.owner.push_back(-1);
+    }
+  }
+  return o;
+}
+
+// The bounding rectangle of the part of object i's image (`amodal`, clipped to the
+// image) that nothing nearer covers, or nothing when less than `min_fraction` is seen.
+std::optional<Rect2> visible_rect(const Scene& truth, const Occluders& occ, int i, const Rect2& amodal,
+                                  double min_fraction) {
+  constexpr int kGrid = 24;
+  const YawBox& box = *truth.objects[i].box3d;
+  const double cw = amodal.width() / kGrid, ch = amodal.height() / kGrid;
+  Rect2 seen{INFINITY, INFINITY, -INFINITY, -INFINITY};
+  int hits = 0, visible = 0;
+  for (int v = 0; v < kGrid; ++v) {
+    for (int u = 0; u < kGrid; ++u) {
+      const Vec2 px(amodal.x1 + (u + 0.5) * cw, amodal.y1 + (v + 0.5) * ch);
+      const Vec3 d = truth.camera.ray_in_world(px).normalized();
+      const double t = ray_entry(d, box);
+      if (!std::isfinite(t)) continue;  // inside the rectangle, outside the hull
+      ++hits;
+      bool hidden = false;
+      for (size_t k = 0; k < occ.boxes.size() && !hidden; ++k) {
+        if (occ.owner[k] == i) continue;
+        if (occ.owner[k] >= 0 && truth.objects[occ.owner[k]].box3d->contains(box.center)) continue;
+        hidden = ray_entry(d, occ.boxes[k]) < t;
+      }
+      if (hidden) continue;
+      ++visible;
+      seen = {std::min(seen.x1, px.x() - 0.5 * cw), std::min(seen.y1, px.y() - 0.5 * ch),
+              std::max(seen.x2, px.x() + 0.5 * cw), std::max(seen.y2, px.y() + 0.5 * ch)};
+    }
+  }
+  if (hits == 0 || visible < min_fraction * hits) return std::nullopt;
+  return Rect2{std::max(seen.x1, amodal.x1), std::max(seen.y1, amodal.y1), std::min(seen.x2, amodal.x2),
+               std::min(seen.y2, amodal.y2)};
 }
 
 // The 2D detection of one object, or nothing when it is missed.
@@ -87,6 +177,7 @@ void make_observations(const Scene& truth, const SynthOptions& options, std::uin
   obs.has_rotation = false;  // pitch and roll are for init to find, from the 2D evidence
   Scene init = obs;
 
+  const Occluders occ = dn.modal ? occluders_of(truth) : Occluders{};
   for (int i = 0; i < static_cast<int>(truth.objects.size()); ++i) {
     const SceneObject& t = truth.objects[i];
     Rng rb = stream(seed, kBoxes, i), ri = stream(seed, kObjectInit, i);
@@ -95,7 +186,10 @@ void make_observations(const Scene& truth, const SynthOptions& options, std::uin
     o.id = t.id;
     o.label = t.label;
     o.category = t.category;
-    o.bbox2d = detect(*t.bbox2d, dn, w, h, rb, &o.score);
+    const std::optional<Rect2> seen =
+        dn.modal ? visible_rect(truth, occ, i, *t.bbox2d, dn.min_visible_fraction) : t.bbox2d;
+    o.bbox2d = detect(seen.value_or(*t.bbox2d), dn, w, h, rb, &o.score);  // the same draws either way
+    if (!seen) o.bbox2d.reset();
     if (!o.bbox2d) continue;
     obs.objects.push_back(o);
     YawBox b = *t.box3d;

@@ -36,7 +36,7 @@ bool DetectionNoise::validate(std::string* error) const {
              1e4, error))
     return false;
   if (!check({{"miss_large", miss_large}, {"miss_small", miss_small}, {"keypoint_missing", keypoint_missing},
-              {"action_noise", action_noise}},
+              {"action_noise", action_noise}, {"min_visible_fraction", min_visible_fraction}},
              1.0, error))
     return false;
   const char* why = false_positives > 20 ? "false_positives must be at most 20 per scene"

@@ -25,6 +25,12 @@ struct DetectionNoise {
   double keypoint_missing = 0.05; // probability that a visible joint is not reported
   double action_noise = 0.05;     // probability that a true action is missed (p < 0.5),
                                   // and, per person, that a wrong interaction is reported
+  // Modal boxes, as real detectors report them: each box bounds the object's visible part
+  // (what no nearer object or person covers, sampled on a 24 x 24 grid over its image),
+  // and an object less than min_visible_fraction visible is missed. Off: amodal boxes,
+  // the whole projection (the published benchmark).
+  bool modal = false;
+  double min_visible_fraction = 0.1;
   bool validate(std::string* error) const;
 };
 
