@@ -144,7 +144,9 @@ TEST(Moves, TiltKeepsEveryCentreOnItsRay) {
     auto same_pixel = [&](const Vec3& a, const Vec3& b) {
       Vec2 pa, pb;
       ASSERT_EQ(S.camera.camera.project(a, &pa), T.camera.camera.project(b, &pb));
-      if (S.camera.camera.project(a, &pa)) EXPECT_LT((pa - pb).norm(), 1e-7);
+      if (S.camera.camera.project(a, &pa)) {
+        EXPECT_LT((pa - pb).norm(), 1e-7);
+      }
     };
     for (size_t i = 0; i < S.objects.size(); ++i) same_pixel(S.objects[i].center, T.objects[i].center);
     for (size_t j = 0; j < S.humans.size(); ++j)

@@ -166,8 +166,7 @@ TEST(ObjectInit, PlacesSmallObjectsOnTheirSupporter) {
   s.has_rotation = true;
   const ObjectInitReport rep = init_objects(&s, t.layout->bottom_z(), ObjectInitOptions{});
   for (const ObjectInitEntry& e : rep.objects) {
-    if (e.id == "laptop1") EXPECT_EQ(e.parent, "desk1");
-    else EXPECT_EQ(e.parent, "floor") << e.id;
+    EXPECT_EQ(e.parent, e.id == "laptop1" ? "desk1" : "floor") << e.id;
     EXPECT_GT(e.iou, 0.95) << e.id;
   }
   const YawBox& laptop = *s.objects[s.find_object("laptop1")].box3d;

@@ -105,7 +105,9 @@ TEST(Synth, TruthIsPhysicallyConsistent) {
       EXPECT_TRUE(supported.count(h.id));
       // People stand on the floor or sit on their seat; their joints are mostly in view.
       const HumanGeometry g = HumanGeometry::from_pose(*h.pose);
-      if (h.actions.count("sit")) EXPECT_GT(g.sole_z(), s.layout->bottom_z() - 0.12);
+      if (h.actions.count("sit")) {
+        EXPECT_GT(g.sole_z(), s.layout->bottom_z() - 0.12);
+      }
       else EXPECT_NEAR(g.sole_z(), s.layout->bottom_z(), 1e-6);
       int seen = 0;
       for (const Vec3& p : h.keypoints_raw) seen += p.z() > 0;
