@@ -167,7 +167,7 @@ TEST(HoiTerm, EnergyIsInvariantToTurningPersonAndObjectTogether) {
     const HoiPrior& prior = priors[static_cast<Action>(a)];
     HumanPose p = testing::random_pose(rng, Vec3(0.3, 2.5, -0.8), true);
     const HumanGeometry g = HumanGeometry::from_pose(p);
-    const Vec3 object = prior.best_center(g.joints, p.yaw) + Vec3(0.05, -0.03, 0.02);
+    const Vec3 object = prior.best_anchor(g.joints, p.yaw) + Vec3(0.05, -0.03, 0.02);
     const double e = prior.energy(g.joints, p.yaw, object);
     // Turn both about the pelvis by 1.1 rad.
     const double turn = 1.1, c = std::cos(turn), s = std::sin(turn);
@@ -180,8 +180,8 @@ TEST(HoiTerm, EnergyIsInvariantToTurningPersonAndObjectTogether) {
     const HumanGeometry gt = HumanGeometry::from_pose(turned);
     EXPECT_NEAR(prior.energy(gt.joints, turned.yaw, rot(object)), e, 1e-9) << action_name(a);
     // The mean offset is the minimum.
-    EXPECT_LT(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), e + 1e-12);
-    EXPECT_NEAR(prior.energy(g.joints, p.yaw, prior.best_center(g.joints, p.yaw)), prior.log_normalizer, 1e-9);
+    EXPECT_LT(prior.energy(g.joints, p.yaw, prior.best_anchor(g.joints, p.yaw)), e + 1e-12);
+    EXPECT_NEAR(prior.energy(g.joints, p.yaw, prior.best_anchor(g.joints, p.yaw)), prior.log_normalizer, 1e-9);
   }
 }
 
@@ -192,7 +192,7 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
   P.hoi = {{0, kSit, 0}};
   const HoiPrior& prior = HoiPriors::builtin()[kSit];
   const HumanGeometry& g = S.humans[0];
-  const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
+  const Vec3 best = prior.best_anchor(g.joints, g.pose.yaw);
   // sit: vertical variance 0.006 m^2. 0.06 m above the mean: m = 0.3 nats; 1 m: 83.3.
   for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / 0.006}, {1.0, 0.5 / 0.006}}) {
     S.objects[0].center = prior.center_for_anchor(best + Vec3(0, 0, offset_m), S.objects[0].size.z(),

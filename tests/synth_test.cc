@@ -141,10 +141,10 @@ TEST(Synth, PeopleDoRealisticActionsNextToTheirObjects) {
         for (int k : prior.key_joints) {
           Joints3 only = j;
           for (int other : prior.key_joints) only[other] = j[k];
-          d = std::min(d, (b.center - prior.best_center(only, h.pose->yaw)).norm());
+          d = std::min(d, (b.center - prior.best_anchor(only, h.pose->yaw)).norm());
         }
       } else {
-        d = (b.center - prior.best_center(j, h.pose->yaw)).norm();
+        d = (b.center - prior.best_anchor(j, h.pose->yaw)).norm();
       }
       EXPECT_LT(d, a == kSit || a == kSitAt ? 0.45 : 0.3) << sc.name << " " << r.human << " " << r.action;
     }

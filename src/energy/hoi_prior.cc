@@ -52,7 +52,7 @@ double HoiPrior::energy(const Joints3& joints, double yaw, const Vec3& center) c
   return best;
 }
 
-Vec3 HoiPrior::best_center(const Joints3& joints, double yaw) const {
+Vec3 HoiPrior::best_anchor(const Joints3& joints, double yaw) const {
   // With several nearest-joint candidates any of them is a minimiser; take the first.
   const Vec3 key = nearest ? joints[key_joints.front()] : mean_key(*this, joints);
   return key + to_world(mean_m, yaw);

@@ -55,8 +55,9 @@ struct HoiPrior {
   // The interaction energy K of a person (world joints, yaw) with an object's anchor point.
   double energy(const Joints3& joints_in_world, double person_yaw,
                 const Vec3& object_anchor_in_world) const;
-  // The anchor point that minimises the energy (the mean offset placed in the world).
-  Vec3 best_center(const Joints3& joints_in_world, double person_yaw) const;
+  // The anchor point (world frame) that minimises the energy: the mean offset placed in
+  // the world; center_for_anchor turns it into a box centre.
+  Vec3 best_anchor(const Joints3& joints_in_world, double person_yaw) const;
 };
 
 class HoiPriors {

@@ -223,7 +223,7 @@ int match_interactions(const SceneState& state, const InferOptions& options,
       const HoiPrior& prior = priors[action];
       // The gate is a distance, not an energy: before inference the state is off by
       // decimetres, many standard deviations of a hand-held object's prior.
-      const Vec3 best = prior.best_center(g.joints, g.pose.yaw);
+      const Vec3 best = prior.best_anchor(g.joints, g.pose.yaw);
       for (int i = 0; i < problem->num_objects(); ++i) {
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
         const Vec3 anchor = prior.anchor_of(state.objects[i], problem->objects[i].seat_height_fraction);
@@ -272,7 +272,7 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       set_category_priors(c, &obs);
       YawBox box;
       box.size = c.size_mean_m;
-      box.center = priors[action].center_for_anchor(priors[action].best_center(g.joints, g.pose.yaw), box.size.z(),
+      box.center = priors[action].center_for_anchor(priors[action].best_anchor(g.joints, g.pose.yaw), box.size.z(),
                                                     obs.seat_height_fraction);
       box.yaw = g.pose.yaw;
       obs.score = problem->humans[h].actions[a];
