@@ -237,9 +237,9 @@ TEST(Metrics, TopDownObjectsAreScoredApartFromTheDetectedOnes) {
   const EvalSums e = evaluate_scene(pred, truth);
   EXPECT_NEAR(e.iou3d.value(), (1 + 1.0 / 3.0) / 2, 1e-9);  // both matches
   EXPECT_NEAR(e.top_down_iou3d.value(), 1.0 / 3.0, 1e-9);   // the top-down one
-  EXPECT_NEAR(e.iou3d.without(e.top_down_iou3d).value(), 1.0, 1e-9);
-  EXPECT_EQ(e.iou2d.without(e.top_down_iou2d).n, 1);
-  EXPECT_NEAR(e.depth_m.without(e.top_down_depth_m).value(), 0.0, 1e-12);
+  EXPECT_NEAR(e.detected().iou3d.value(), 1.0, 1e-9);
+  EXPECT_EQ(e.detected().iou2d.n, 1);
+  EXPECT_NEAR(e.detected().depth_m.value(), 0.0, 1e-12);
   const nlohmann::json j = summary_json(e);
   EXPECT_NEAR(j["iou3d_detected"].get<double>(), 1.0, 1e-9);
   EXPECT_EQ(j["objects_top_down"].get<long>(), 1);
@@ -288,11 +288,11 @@ TEST(Bench, FullModelBeatsItsInitialStateOnTables1And2) {
   const EvalSums& full = bench20().total[kFullModel];
   std::cout << bench_tables(bench20());
   // Over the detected objects, which both states hold (top-down ones only the result has).
-  EXPECT_GT(full.iou2d.without(full.top_down_iou2d).value(), init.iou2d.value());
-  EXPECT_GT(full.iou3d.without(full.top_down_iou3d).value(), init.iou3d.value());
+  EXPECT_GT(full.detected().iou2d.value(), init.iou2d.value());
+  EXPECT_GT(full.detected().iou3d.value(), init.iou3d.value());
   EXPECT_LT(full.pose2d_px.value(), init.pose2d_px.value());
   EXPECT_LT(full.pose3d_m.value(), init.pose3d_m.value());
-  EXPECT_LT(full.depth_m.without(full.top_down_depth_m).value(), init.depth_m.value());
+  EXPECT_LT(full.detected().depth_m.value(), init.depth_m.value());
 }
 
 TEST(Bench, InteractionsHelpInteractedObjectsAndInteractingPeople) {

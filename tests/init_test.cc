@@ -237,11 +237,10 @@ TEST(SceneInit, RunImprovesOnInitFromNoisyDetections) {
     run_sums.merge(evaluate_scene(run.scene, s.truth));
   }
   // Over the detected objects, the set both hold (run's top-down objects are extra).
-  auto detected = [](const Mean& all, const Mean& top_down) { return all.without(top_down).value(); };
-  const double init_2d = init_sums.iou2d.value(), run_2d = detected(run_sums.iou2d, run_sums.top_down_iou2d);
-  const double init_3d = init_sums.iou3d.value(), run_3d = detected(run_sums.iou3d, run_sums.top_down_iou3d);
-  const double init_depth = init_sums.depth_m.value(),
-               run_depth = detected(run_sums.depth_m, run_sums.top_down_depth_m);
+  const EvalSums::ObjectMeans run_detected = run_sums.detected();
+  const double init_2d = init_sums.iou2d.value(), run_2d = run_detected.iou2d.value();
+  const double init_3d = init_sums.iou3d.value(), run_3d = run_detected.iou3d.value();
+  const double init_depth = init_sums.depth_m.value(), run_depth = run_detected.depth_m.value();
   std::printf("[40 synthetic scenes from noisy detections]  2D IoU  3D IoU  depth (m)  pose 2D (px)  pose 3D (m)\n");
   std::printf("  init   %6.3f  %6.3f  %6.3f  %6.2f  %6.3f\n", init_2d, init_3d, init_depth,
               init_sums.pose2d_px.value(), init_sums.pose3d_m.value());

@@ -56,8 +56,9 @@ std::string per_scene_csv(const BenchResult& r) {
         out << ',' << m->value();
       if (r.diagnosed && v != kInitialState) out << ',' << s.energy[v].result_total << ',' << s.energy[v].truth_total;
       else out << ",,";
-      out << ',' << e.iou2d.without(e.top_down_iou2d).value() << ',' << e.iou3d.without(e.top_down_iou3d).value()
-          << ',' << e.depth_m.without(e.top_down_depth_m).value() << ',' << e.top_down_iou3d.n << '\n';
+      const EvalSums::ObjectMeans d = e.detected();
+      out << ',' << d.iou2d.value() << ',' << d.iou3d.value() << ',' << d.depth_m.value() << ','
+          << e.top_down_iou3d.n << '\n';
     }
   return out.str();
 }

@@ -52,9 +52,10 @@ std::string bench_tables(const BenchResult& r) {
     out += line;
   };
   // Detected objects only: the set both states hold, so the rows compare like with like.
-  for (auto [name, s] : {std::pair{"initial state", &init}, {"full model", &full}})
-    table1_row(name, s->iou2d.without(s->top_down_iou2d), s->iou3d.without(s->top_down_iou3d),
-               s->depth_m.without(s->top_down_depth_m));
+  for (auto [name, s] : {std::pair{"initial state", &init}, {"full model", &full}}) {
+    const EvalSums::ObjectMeans d = s->detected();
+    table1_row(name, d.iou2d, d.iou3d, d.depth_m);
+  }
   if (full.top_down_iou3d.n > 0) {
     table1_row("+ top-down found", full.top_down_iou2d, full.top_down_iou3d, full.top_down_depth_m);
     out += "  (rows 1-2: the detected objects; row 3: objects the detector missed that inference\n"

@@ -191,9 +191,9 @@ nlohmann::json summary_json(const EvalSums& s) {
           {"violation_m", num(s.violation_m)}, {"collision_m3", num(s.collision_m3)},
           {"layout_iou", num(s.layout_iou)}, {"pitch_err_deg", num(s.pitch_err_deg)},
           {"roll_err_deg", num(s.roll_err_deg)},
-          {"iou2d_detected", num(s.iou2d.without(s.top_down_iou2d))},
-          {"iou3d_detected", num(s.iou3d.without(s.top_down_iou3d))},
-          {"depth_detected_m", num(s.depth_m.without(s.top_down_depth_m))},
+          {"iou2d_detected", num(s.detected().iou2d)},
+          {"iou3d_detected", num(s.detected().iou3d)},
+          {"depth_detected_m", num(s.detected().depth_m)},
           {"objects_top_down", s.top_down_iou3d.n}};
 }
 

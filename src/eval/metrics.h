@@ -66,9 +66,8 @@ struct EvalSums {
   Mean iou3d;        // per matched truth object, [0, 1]
   Mean depth_m;      // per matched truth object: | |c_pred| - |c_truth| |, camera at the origin
   // The same three over the truth objects matched to a prediction sampled top-down
-  // (source "top_down": missed by the detector, found by inference). `iou2d.without(
-  // top_down_iou2d)` is the mean over the detected objects, the set an initial state and
-  // its result share, so the two compare like with like.
+  // (source "top_down": missed by the detector, found by inference); detected() has the
+  // rest, the set an initial state and its result share, so the two compare like with like.
   Mean top_down_iou2d, top_down_iou3d, top_down_depth_m;
   Mean pose3d_m;     // per matched person: mean joint distance, world frame, no alignment
   Mean pose2d_px;    // per matched person: mean pixel distance of the predicted joints
@@ -88,6 +87,13 @@ struct EvalSums {
   long truth_objects = 0, pred_objects = 0, truth_humans = 0, matched_humans = 0;
 
   void merge(const EvalSums& other);
+  // iou2d, iou3d and depth_m over the detected objects only (without the top-down ones).
+  struct ObjectMeans {
+    Mean iou2d, iou3d, depth_m;
+  };
+  ObjectMeans detected() const {
+    return {iou2d.without(top_down_iou2d), iou3d.without(top_down_iou3d), depth_m.without(top_down_depth_m)};
+  }
 };
 
 // Scores one prediction against its truth.
