@@ -167,9 +167,28 @@ TEST(Metrics, LayoutIouAndCameraErrors) {
   EXPECT_NEAR(e.layout_iou.value(), 3.0 / 5.0, 1e-9);  // 3 m of 4 overlap: 36 / (48 + 48 - 36)
   EXPECT_NEAR(e.pitch_err_deg.value(), 0.1 * 180 / M_PI, 1e-9);
   EXPECT_NEAR(e.roll_err_deg.value(), 0.02 * 180 / M_PI, 1e-9);
+  // The floor, 1.5 m below the camera in both: no height error.
+  EXPECT_NEAR(e.camera_height_err_m.value(), 0.0, 1e-12);
+  pred.layout->center.z() -= 0.2;  // the floor 0.2 m lower: the camera 0.2 m too high
+  const EvalSums lower = evaluate_scene(pred, truth);
+  EXPECT_NEAR(lower.camera_height_bias_m.value(), 0.2, 1e-12);
+  EXPECT_NEAR(lower.camera_height_err_m.value(), 0.2, 1e-12);
   // Without a predicted rotation there is no camera error to report.
   pred.has_rotation = false;
   EXPECT_EQ(evaluate_scene(pred, truth).pitch_err_deg.n, 0);
+}
+
+TEST(Metrics, DepthAndPelvisBiasesAreSignedDistancesFromTheCamera) {
+  Scene truth = empty_scene(), pred = empty_scene();
+  truth.objects = {object("a", "chair", Vec3(0, 3, 0), Vec3(1, 1, 1))};
+  pred.objects = {object("a", "chair", Vec3(0, 4, 0), Vec3(1, 1, 1))};  // 1 m too far
+  truth.humans = {person("h1", Vec3(3, 4, 0))};                          // pelvis 5 m away
+  pred.humans = {person("h1", Vec3(0.6, 0.8, 0))};                       // 1 m, 4.4 m off
+  const EvalSums e = evaluate_scene(pred, truth);
+  EXPECT_NEAR(e.depth_bias_m.value(), 1.0, 1e-9);
+  EXPECT_NEAR(e.depth_m.value(), 1.0, 1e-9);
+  EXPECT_NEAR(e.root_depth_bias_m.value(), 1.0 - 5.0, 1e-9);  // too near
+  EXPECT_NEAR(e.root_err_m.value(), std::hypot(2.4, 3.2), 1e-9);
 }
 
 TEST(Matching, AssignmentOn3dIouIsOptimalNotGreedy) {
@@ -219,10 +238,11 @@ TEST(Metrics, JsonHasExactlyTheIssuesKeysAndNullForTheUnmeasured) {
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   std::sort(keys.begin(), keys.end());
-  EXPECT_EQ(keys, (std::vector<std::string>{"collision_m3", "depth_detected_m", "depth_m", "iou2d", "iou2d_detected",
+  EXPECT_EQ(keys, (std::vector<std::string>{"camera_height_bias_m", "camera_height_err_m", "collision_m3",
+                                            "depth_bias_m", "depth_detected_m", "depth_m", "iou2d", "iou2d_detected",
                                             "iou3d", "iou3d_detected", "layout_iou", "miss_rate", "objects_top_down",
-                                            "pitch_err_deg", "pose2d_px", "pose3d_m", "roll_err_deg",
-                                            "violation_m"}));
+                                            "pitch_err_deg", "pose2d_px", "pose3d_m", "roll_err_deg", "root_depth_bias_m",
+                                            "root_err_m", "violation_m"}));
   EXPECT_NEAR(j["iou3d"].get<double>(), 1.0, 1e-9);  // a fraction, not a percentage
   EXPECT_TRUE(j["pose3d_m"].is_null());
   EXPECT_TRUE(j["layout_iou"].is_null());

@@ -14,6 +14,7 @@
 #include "init/human_init.h"
 #include "learn/action_training.h"
 #include "learn/i3db.h"
+#include "learn/i3db_scene.h"
 #include "learn/i3db_eval.h"
 #include "shared_data.h"
 
@@ -295,6 +296,41 @@ TEST(I3db, ActionAccuracyOnLabelledFrames) {
         EXPECT_GT(a.accuracy(), 0.3);
       }
     }
+  }
+}
+
+
+TEST(I3db, FurnitureBoxesOnTheAnkleFloor) {
+  HOLISTIC_REQUIRE_SHARED();
+  for (const char* scene : {"Scene13", "Scene04"}) {
+    const I3dbSequence s = load_i3db(i3db(scene));
+    const I3dbFloor fl = estimate_i3db_floor(s);
+    const std::vector<I3dbObject> objects = i3db_objects(load_i3db_parts(i3db(scene)), fl);
+    std::printf("[i3db] %s: camera %.3f m above the ankle floor, pitch %.2f roll %.2f deg; %zu objects\n", scene,
+                -fl.floor_z, fl.pitch_rad * 180 / M_PI, fl.roll_rad * 180 / M_PI, objects.size());
+    for (const I3dbObject& o : objects)
+      std::printf("[i3db]   %-10s %-6s size %.2f x %.2f x %.2f yaw %+.2f centre (%.2f, %.2f) parts' bottom %+.2f m\n",
+                  o.group.c_str(), o.label.c_str(), o.box_in_world.size.x(), o.box_in_world.size.y(),
+                  o.box_in_world.size.z(), o.box_in_world.yaw, o.box_in_world.center.x(), o.box_in_world.center.y(),
+                  o.parts_bottom_above_floor_m);
+    {
+      std::vector<double> stature, hip_ankle;
+      for (const I3dbFrame& f : s.frames) {
+        if (!f.has_gt || f.label != "walking" || !(f.gt_2d_median_px <= 60)) continue;
+        const Joints3& j = f.gt_cam;
+        stature.push_back((j[kHeadTop] - 0.5 * (j[kLeftAnkle] + j[kRightAnkle])).norm());
+        hip_ankle.push_back(((j[kLeftHip] - j[kLeftKnee]).norm() + (j[kLeftKnee] - j[kLeftAnkle]).norm()));
+      }
+      std::sort(stature.begin(), stature.end());
+      std::sort(hip_ankle.begin(), hip_ankle.end());
+      if (!stature.empty())
+        std::printf("[i3db]   walking frames: head-ankle median %.3f m, leg length median %.3f m (n=%zu)\n",
+                    stature[stature.size() / 2], hip_ankle[hip_ankle.size() / 2], stature.size());
+    }
+    const std::vector<int> frames = i3db_frame_choice(s, {});
+    const Scene t = i3db_truth_scene(s, fl, objects, s.frames[frames[0]]);
+    std::printf("[i3db]   %zu frames chosen; frame %d: %zu objects in view\n", frames.size(), s.frames[frames[0]].frame,
+                t.objects.size());
   }
 }
 

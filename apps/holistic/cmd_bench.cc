@@ -5,10 +5,13 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "commands.h"
 #include "eval/bench.h"
+#include "eval/real_bench.h"
 #include "init/scene_init.h"
 #include "progress.h"
 #include "scene/io.h"
@@ -27,19 +30,67 @@ struct BenchArgs {
   bool json = false, diagnose = false;
   bool from_observations = false;
   bool modal = false;
+  std::string real;          // --real DIR: the real-data benchmark on DIR (../shared/data)
+  int frames = 12;           // i3DB frames per recording
+  std::string route = "all"; // perturbed | observations | all
 };
 
-// The initial state `holistic run` would start inference from: init on the 2D
-// observations alone. Objects and people init cannot place take no part (as in run).
-Scene initial_from_observations(const Scene& observations) {
-  Scene s = init_scene(observations, SceneInitOptions{}).scene;
-  std::erase_if(s.objects, [](const SceneObject& o) { return !o.box3d; });
-  std::erase_if(s.humans, [](const SceneHuman& h) { return !h.pose; });
-  std::erase_if(s.support, [&](const SupportRelation& r) {
-    return s.find_object(r.child) < 0 && s.find_human(r.child) < 0;
-  });
-  std::erase_if(s.hoi, [&](const HoiRelation& r) { return s.find_human(r.human) < 0 || s.find_object(r.object) < 0; });
-  return s;
+// `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
+int run_real_command(const BenchArgs& a, const BenchOptions& base) {
+  RealBenchOptions o;
+  o.data_dir = a.real;
+  o.infer = base.infer;
+  o.threads = base.threads;
+  o.seed = a.seed;
+  o.i3db.frames_per_recording = a.frames;
+  if (a.route != "all" && a.route != "perturbed" && a.route != "observations") {
+    std::cerr << "holistic bench: --route: expected perturbed, observations or all, got '" << a.route << "'\n";
+    return kExitBadInput;
+  }
+  o.perturbed = a.route != "observations";
+  o.observations = a.route != "perturbed";
+  o.total3d = a.route != "perturbed";
+  std::string why;
+  if (!o.validate(&why)) {
+    std::cerr << "holistic bench: " << why << "\n";
+    return kExitBadInput;
+  }
+  if (!std::filesystem::is_directory(o.data_dir)) {
+    std::cerr << "holistic bench: " << a.real << ": not a folder (give ../shared/data)\n";
+    return kExitBadInput;
+  }
+  std::unique_ptr<Progress> progress;
+  std::string current;
+  RealBenchResult r;
+  try {
+    r = run_real_bench(o, [&](const std::string& route, int done, int total) {
+      static std::mutex m;
+      std::lock_guard<std::mutex> lock(m);
+      if (route != current) {
+        if (progress) progress->finish();
+        progress = std::make_unique<Progress>("bench --real " + route, total);
+        current = route;
+      }
+      progress->update(done);
+    });
+  } catch (const std::exception& e) {
+    if (progress) progress->finish();
+    std::cerr << "holistic bench: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (progress) progress->finish();
+  if (a.json) {
+    nlohmann::json j = real_bench_json(r);
+    j["data"] = a.real;
+    j["seed"] = a.seed;
+    j["frames_per_recording"] = a.frames;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "Real data from " << a.real << " (i3DB: " << a.frames
+              << " frames per recording; noise seed " << a.seed << ")\n\n"
+              << real_bench_tables(r);
+  }
+  return kExitOk;
 }
 
 std::string per_scene_csv(const BenchResult& r) {
@@ -82,15 +133,8 @@ int run_bench_command(const BenchArgs& a) {
     }
   }
   if (a.infer_seed_given) options.infer.seed = a.infer_seed;
-  if (a.from_observations) {
-    // run's priors about init's state (docs/init.md), unless the config chose others.
-    const InferOptions defaults;
-    const SceneInitOptions run;
-    if (options.infer.layout_wall_std_m == defaults.layout_wall_std_m)
-      options.infer.layout_wall_std_m = run.run_layout_wall_std_m;
-    if (options.infer.yaw_init_std_rad == defaults.yaw_init_std_rad)
-      options.infer.yaw_init_std_rad = run.run_yaw_init_std_rad;
-  }
+  // run's priors about init's state (docs/init.md), unless the config chose others.
+  if (a.from_observations) options.infer = run_infer_options(options.infer, SceneInitOptions{});
   options.threads = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
   options.diagnose = a.diagnose;
   options.keep_scenes = !a.save.empty();
@@ -101,6 +145,8 @@ int run_bench_command(const BenchArgs& a) {
     std::cerr << "holistic bench: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
     return kExitBadInput;
   }
+
+  if (!a.real.empty()) return run_real_command(a, options);
 
   std::function<BenchCase(int)> make_case;
   int count = a.count;
@@ -125,7 +171,7 @@ int run_bench_command(const BenchArgs& a) {
     make_case = [&dirs, obs](int k) {
       if (obs)
         return BenchCase{dirs[k].filename().string(),
-                         initial_from_observations(read_scene_file((dirs[k] / "obs.json").string())),
+                         initial_from_observations(read_scene_file((dirs[k] / "obs.json").string()), SceneInitOptions{}),
                          read_scene_file((dirs[k] / "gt.json").string())};
       return BenchCase{dirs[k].filename().string(), read_scene_file((dirs[k] / "init.json").string()),
                        read_scene_file((dirs[k] / "gt.json").string())};
@@ -134,7 +180,7 @@ int run_bench_command(const BenchArgs& a) {
     const bool obs = a.from_observations;
     make_case = [&synth, obs](int k) {
       SynthScene s = generate_scene(synth, k);
-      if (obs) return BenchCase{s.name, initial_from_observations(s.observations), std::move(s.truth)};
+      if (obs) return BenchCase{s.name, initial_from_observations(s.observations, SceneInitOptions{}), std::move(s.truth)};
       return BenchCase{s.name, std::move(s.initial), std::move(s.truth)};
     };
   }
@@ -212,6 +258,13 @@ Runner register_bench(CLI::App& app) {
   app.add_flag("--modal", a->modal,
                "Generated scenes with modal detections (the visible part of each object, as real detectors "
                "report; see holistic synth --modal) instead of the whole projection");
+  app.add_option("--real", a->real,
+                 "The real-data benchmark on DIR (../shared/data: i3db/, sunrgbd-samples/, total3d-demo/) "
+                 "instead of synthetic scenes; see docs/benchmark.md, \"Real data\"");
+  app.add_option("--frames", a->frames, "With --real: i3DB frames per recording, evenly spread (default 12; 0: all)");
+  app.add_option("--route", a->route,
+                 "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
+                 "inference, from 2D alone) or all (default)");
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");

@@ -41,6 +41,9 @@ void EvalSums::merge(const EvalSums& o) {
                       {&violation_m, &o.violation_m}, {&collision_m3, &o.collision_m3},
                       {&layout_iou, &o.layout_iou}, {&pitch_err_deg, &o.pitch_err_deg},
                       {&roll_err_deg, &o.roll_err_deg},
+                      {&camera_height_bias_m, &o.camera_height_bias_m},
+                      {&camera_height_err_m, &o.camera_height_err_m}, {&depth_bias_m, &o.depth_bias_m},
+                      {&root_err_m, &o.root_err_m}, {&root_depth_bias_m, &o.root_depth_bias_m},
                       {&top_down_iou2d, &o.top_down_iou2d}, {&top_down_iou3d, &o.top_down_iou3d},
                       {&top_down_depth_m, &o.top_down_depth_m}})
     a->merge(*b);
@@ -84,6 +87,7 @@ EvalSums evaluate_scene(const Scene& pred, const Scene& truth, const EvalOptions
     const double depth = std::abs(p->center.norm() - t->center.norm());
     s.iou3d.add(object_iou[i]);
     s.depth_m.add(depth);
+    s.depth_bias_m.add(p->center.norm() - t->center.norm());
     if (top_down) {
       s.top_down_iou3d.add(object_iou[i]);
       s.top_down_depth_m.add(depth);
@@ -114,6 +118,8 @@ EvalSums evaluate_scene(const Scene& pred, const Scene& truth, const EvalOptions
       }
     }
     human_err[i] = d3 / kNumJoints;
+    s.root_err_m.add((jp[kPelvis] - jt[kPelvis]).norm());
+    s.root_depth_bias_m.add(jp[kPelvis].norm() - jt[kPelvis].norm());
     s.pose3d_m.add(human_err[i]);
     if (n2 > 0) s.pose2d_px.add(d2 / n2);
   }
@@ -172,7 +178,13 @@ EvalSums evaluate_scene(const Scene& pred, const Scene& truth, const EvalOptions
   }
   s.collision_m3.add(volume);
 
-  if (pred.layout && truth.layout) s.layout_iou.add(iou3d(*pred.layout, *truth.layout));
+  if (pred.layout && truth.layout) {
+    s.layout_iou.add(iou3d(*pred.layout, *truth.layout));
+    // The floor is z = -(camera height).
+    const double bias = truth.layout->bottom_z() - pred.layout->bottom_z();
+    s.camera_height_bias_m.add(bias);
+    s.camera_height_err_m.add(std::abs(bias));
+  }
   if (pred.has_rotation && truth.has_rotation) {
     double pp, pr, tp, tr;
     pitch_roll_from_cam_from_world(pred.camera.cam_from_world, &pp, &pr);
@@ -191,6 +203,11 @@ nlohmann::json summary_json(const EvalSums& s) {
           {"violation_m", num(s.violation_m)}, {"collision_m3", num(s.collision_m3)},
           {"layout_iou", num(s.layout_iou)}, {"pitch_err_deg", num(s.pitch_err_deg)},
           {"roll_err_deg", num(s.roll_err_deg)},
+          {"camera_height_err_m", num(s.camera_height_err_m)},
+          {"camera_height_bias_m", num(s.camera_height_bias_m)},
+          {"depth_bias_m", num(s.depth_bias_m)},
+          {"root_err_m", num(s.root_err_m)},
+          {"root_depth_bias_m", num(s.root_depth_bias_m)},
           {"iou2d_detected", num(s.detected().iou2d)},
           {"iou3d_detected", num(s.detected().iou3d)},
           {"depth_detected_m", num(s.detected().depth_m)},
@@ -228,6 +245,11 @@ std::string summary_table(const EvalSums& s) {
   add("layout 3D IoU", s.layout_iou, 100, "%");
   add("camera pitch error", s.pitch_err_deg, 1, "deg");
   add("camera roll error", s.roll_err_deg, 1, "deg");
+  add("camera height error", s.camera_height_err_m, 1, "m");
+  add("camera height bias", s.camera_height_bias_m, 1, "m");
+  add("objects: depth bias", s.depth_bias_m, 1, "m");
+  add("people: pelvis error", s.root_err_m, 1, "m");
+  add("people: pelvis depth bias", s.root_depth_bias_m, 1, "m");
   bool any = false;
   for (int t = 0; t < kNumInteractions; ++t) any = any || s.type_miss[t].n > 0;
   if (any) {

@@ -79,6 +79,14 @@ struct EvalSums {
   Mean collision_m3; // per scene: overlap volume of object pairs (neither a container) and
                      // of people with objects they do not interact with (truth relations)
   Mean layout_iou;   // per scene with both layouts, [0, 1]
+  // Per scene with both layouts: the camera height (floor below the camera) predicted
+  // minus true, and its absolute value; metres.
+  Mean camera_height_bias_m, camera_height_err_m;
+  // Per matched truth object: |c_pred| - |c_truth| (positive: placed too far); metres.
+  Mean depth_bias_m;
+  // Per matched person: pelvis distance, and |pelvis_pred| - |pelvis_truth| (positive:
+  // placed too far from the camera); metres.
+  Mean root_err_m, root_depth_bias_m;
   Mean pitch_err_deg, roll_err_deg;  // per scene with a predicted rotation
   // Table 3: per interaction type, over the truth interactions of that type.
   std::array<Mean, kNumInteractions> type_iou3d, type_pose3d_m, type_miss;
