@@ -12,6 +12,7 @@
 #include "energy/object_2d.h"
 #include "energy/prior.h"
 #include "energy/support.h"
+#include "energy/evidence.h"
 #include "term_check.h"
 
 namespace holistic {
@@ -306,6 +307,38 @@ TEST(PriorTerm, TurnedBoxesAreNotPenalisedForSwappedWidthAndDepth) {
   EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.4, 0.6, 0.85), mean, sd), 0.5 * (1 + 1), 1e-12);
 }
 
+TEST(EvidenceTerm, HandComputedBoxPelvisAndCamera) {
+  BoxEvidence e;
+  e.box.center = Vec3(1, 3, -1);
+  e.box.size = Vec3(1.0, 0.5, 0.8);
+  e.center_std_m = Vec3(0.2, 0.4, 0.1);
+  e.size_log_std = 0.1;
+  YawBox b = e.box;
+  EXPECT_NEAR(EvidenceTerm::box_energy(b, e), 0.0, 1e-12);
+  b.center += Vec3(0.2, 0.4, 0.1);  // one standard deviation along each axis
+  EXPECT_NEAR(EvidenceTerm::box_energy(b, e), 1.5, 1e-12);
+  b.center = e.box.center;
+  b.size = Vec3(0.5, 1.0, 0.8);  // turned a quarter: the same box
+  EXPECT_NEAR(EvidenceTerm::box_energy(b, e), 0.0, 1e-12);
+  b.size = Vec3(1.0, 0.5, 0.8 * std::exp(0.2));  // two standard deviations taller
+  EXPECT_NEAR(EvidenceTerm::box_energy(b, e), 2.0, 1e-12);
+
+  Problem P;
+  SceneState S;
+  random_problem(1, 1, 3, &P, &S);
+  P.objects[0].box_evidence = {};  // none
+  P.humans[0].pelvis_evidence.pelvis_in_world = S.humans[0].pose.pelvis_in_world - Vec3(0, 0.3, 0);
+  P.humans[0].pelvis_evidence.std_m = Vec3(0.3, 0.3, 0.3);
+  P.camera_evidence = {S.camera.pitch_rad + 0.05, S.camera.roll_rad, 0.05, -S.layout.bottom_z() + 0.3, 0.15};
+  EvidenceTerm term;
+  term.bind(P, S);
+  // pelvis 1 sd off (0.5), pitch 1 sd off (0.5), height 2 sd off (2).
+  EXPECT_NEAR(term.value(StateView(S)), 0.5 + 0.5 + 2.0, 1e-9);
+  EXPECT_FALSE(term.reads(P.object_node(0)));
+  EXPECT_TRUE(term.reads(kCameraNode));
+  EXPECT_TRUE(term.reads(kLayoutNode));
+}
+
 TEST(EnergyModel, FiniteOnDegenerateStates) {
   Problem P;
   SceneState S;
@@ -332,7 +365,7 @@ TEST(EnergyModel, DisabledTermsAreNeitherCountedNorRead) {
   model.bind(P, S);
   const TermValues v = model.terms(StateView(S));
   double expected = 0.0;
-  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior}) expected += model.weights()[t] * v[t];
+  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior, kEvidence}) expected += model.weights()[t] * v[t];
   EXPECT_NEAR(model.total(StateView(S)), expected, 1e-9);
   EXPECT_GT(v[kCollision], 0.0);  // the scene does collide; the model just ignores it
 }

@@ -288,7 +288,7 @@ TEST(Infer, AblationsSwitchTheirTermsOff) {
   const InferResult b = infer(init, no_phys);
   const EnergyWeights& w = no_phys.weights;
   double expected = 0;
-  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior}) expected += w[t] * b.report.terms_after[t];
+  for (int t : {kHoi, kObjects2d, kHumans2d, kPrior, kEvidence}) expected += w[t] * b.report.terms_after[t];
   EXPECT_NEAR(b.report.total_after, expected, 1e-9);
   // The full model pays physics the ablation ignores.
   const InferResult full = infer(init, InferOptions{});

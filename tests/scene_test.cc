@@ -292,6 +292,7 @@ json complete_doc() {
         {"cam_from_world", mat_json(cam_from_world_from_pitch_roll(0.1, -0.05))},
         {"pitch", 0.1},
         {"roll", -0.05},
+        {"pose_std", {{"angle_rad", 0.05}, {"height_m", 0.1}}},
         {"x_distortion", {0.01, -0.002}}}},
       {"layout", {{"box3d", box_json({0, 3, 0.1}, {5, 6, 2.8}, 0.0)}}},
       {"objects",
@@ -300,6 +301,7 @@ json complete_doc() {
          {"bbox2d", {100, 200, 180, 330}},
          {"score", 0.93},
          {"box3d", box_json({-0.8, 2.6, -0.9}, {0.5, 0.55, 0.85}, 0.3)},
+         {"box3d_std", {{"center_m", {0.25, 0.35, 0.08}}, {"size_log", 0.09}}},
          {"source", "detected"},
          {"x_note", "kept"}},
         {{"id", "o2"},
@@ -315,6 +317,7 @@ json complete_doc() {
        {{{"id", "h1"},
          {"keypoints2d", {{"layout", "coco17"}, {"points", points}}},
          {"joints3d", joints},
+         {"pelvis_std_m", {0.0, 0.0, 0.0}},
          {"actions", {{"sit", 0.9}, {"read", 0.6}}},
          {"x_tracker", 7}}}},
       {"relations",
@@ -384,6 +387,13 @@ TEST(SceneIo, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(s.objects[1].score, 1.0);
   EXPECT_FALSE(s.objects[2].bbox2d);
   EXPECT_EQ(s.objects[2].source, "top_down");
+  ASSERT_TRUE(s.objects[0].box3d_std);
+  EXPECT_EQ(s.objects[0].box3d_std->center_m, Vec3(0.25, 0.35, 0.08));
+  EXPECT_DOUBLE_EQ(s.objects[0].box3d_std->size_log, 0.09);
+  EXPECT_FALSE(s.objects[1].box3d_std);  // absent: infer's default spreads
+  ASSERT_TRUE(s.camera_std);
+  EXPECT_DOUBLE_EQ(s.camera_std->angle_rad, 0.05);
+  EXPECT_DOUBLE_EQ(s.camera_std->height_m, 0.1);
   EXPECT_DOUBLE_EQ(s.objects[2].box3d->yaw, 1.0);
   ASSERT_EQ(s.humans.size(), 1u);
   const SceneHuman& h = s.humans[0];
@@ -393,6 +403,8 @@ TEST(SceneIo, ReadsEveryField) {
   ASSERT_TRUE(h.pose);
   EXPECT_NEAR(h.pose->yaw, -1.9, 1e-12);
   EXPECT_DOUBLE_EQ(h.actions.at("read"), 0.6);
+  ASSERT_TRUE(h.pelvis_std_m);
+  EXPECT_EQ(*h.pelvis_std_m, Vec3::Zero());  // not evidence
   EXPECT_EQ(s.support.size(), 3u);
   EXPECT_EQ(s.support[1].parent, "o2");
   EXPECT_EQ(s.hoi[0].object, "o1");
@@ -608,6 +620,14 @@ const BadCase kBadCases[] = {
     {"EnergyTotalNaN", [](json& d) { set(d, "/energy/total", NAN); }, "/energy/total",
      "number is not finite"},
     {"MetaNotObject", [](json& d) { d["meta"] = 3; }, "/meta", "expected an object, got a number"},
+    {"BoxStdNegative", [](json& d) { set(d, "/objects/0/box3d_std/center_m/1", -0.1); },
+     "/objects/0/box3d_std/center_m/1", "a standard deviation must be >= 0"},
+    {"BoxStdMissingSize", [](json& d) { d["objects"][0]["box3d_std"].erase("size_log"); },
+     "/objects/0/box3d_std/size_log", "missing required field"},
+    {"PelvisStdShort", [](json& d) { set(d, "/humans/0/pelvis_std_m", json::array({0.1, 0.1})); },
+     "/humans/0/pelvis_std_m", "expected 3 elements"},
+    {"CameraStdNegative", [](json& d) { set(d, "/camera/pose_std/height_m", -1.0); },
+     "/camera/pose_std/height_m", "a standard deviation must be >= 0"},
 };
 // clang-format on
 

@@ -68,6 +68,13 @@ inline void random_problem(int num_objects, int num_humans, std::uint64_t seed, 
     b.center = Vec3(rng.uniform(-0.5, 0.5) * side, rng.uniform(0.3, side + 0.6), floor + rng.uniform(0, 1.2));
     b.yaw = rng.uniform(-3.14, 3.14);
     S->objects.push_back(b);
+    if (i % 4 != 1) {  // most boxes measured, some not
+      BoxEvidence& e = P->objects.back().box_evidence;
+      e.box = b;
+      e.box.center += normal_vector<Vec3>(rng) * 0.2;
+      e.center_std_m = Vec3(0.3, 0.3, 0.1);
+      e.size_log_std = 0.15;
+    }
   }
   for (int j = 0; j < num_humans; ++j) {
     HumanObservation h;
@@ -80,7 +87,12 @@ inline void random_problem(int num_objects, int num_humans, std::uint64_t seed, 
     P->humans.push_back(h);
     const Vec3 pelvis(rng.uniform(-0.5, 0.5) * side, rng.uniform(0.5, side), floor + rng.uniform(0.5, 1.0));
     S->humans.push_back(HumanGeometry::from_pose(random_pose(rng, pelvis, j % 2 == 0)));
+    if (j % 2 == 1) {
+      P->humans.back().pelvis_evidence.pelvis_in_world = pelvis + normal_vector<Vec3>(rng) * 0.2;
+      P->humans.back().pelvis_evidence.std_m = Vec3(0.3, 0.3, 0.2);
+    }
   }
+  P->camera_evidence = {-0.25, 0.0, 0.05, 1.3, 0.15};
   for (int i = 0; i < num_objects; ++i) {
     SupportEdge e{P->object_node(i), ParentKind::kFloor, -1};
     const int kind = i % 3;

@@ -33,6 +33,7 @@ struct BenchArgs {
   std::string real;          // --real DIR: the real-data benchmark on DIR (../shared/data)
   int frames = 12;           // i3DB frames per recording
   std::string route = "all"; // perturbed | observations | all
+  bool camera_given = false;
 };
 
 // `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
@@ -43,6 +44,9 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   o.threads = base.threads;
   o.seed = a.seed;
   o.i3db.frames_per_recording = a.frames;
+  o.diagnose = a.diagnose;
+  o.keep_scenes = !a.save.empty();
+  o.camera_given = a.camera_given;
   if (a.route != "all" && a.route != "perturbed" && a.route != "observations") {
     std::cerr << "holistic bench: --route: expected perturbed, observations or all, got '" << a.route << "'\n";
     return kExitBadInput;
@@ -79,6 +83,21 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
     return kExitBadInput;
   }
   if (progress) progress->finish();
+  if (!a.save.empty()) {
+    try {
+      for (const RealRoute& route : r.routes)
+        for (const SceneBench& s : route.bench.scenes) {
+          const std::filesystem::path d = std::filesystem::path(a.save) / route.name / s.name;
+          std::filesystem::create_directories(d);
+          write_scene_file((d / "gt.json").string(), s.truth);
+          for (int v = 0; v < kNumVariants; ++v)
+            write_scene_file((d / (std::string(variant_name(v)) + ".json")).string(), s.scenes[v]);
+        }
+    } catch (const std::exception& e) {
+      std::cerr << "holistic bench: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   if (a.json) {
     nlohmann::json j = real_bench_json(r);
     j["data"] = a.real;
@@ -265,6 +284,9 @@ Runner register_bench(CLI::App& app) {
   app.add_option("--route", a->route,
                  "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
                  "inference, from 2D alone) or all (default)");
+  app.add_flag("--camera-given", a->camera_given,
+               "With --real: give init the true camera (rotation and height) on the observations route, to "
+               "see what the objects and people reach when the camera is right");
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");

@@ -137,7 +137,7 @@ double CollisionTerm::pair_volume(const StateView& view, int a, int b) const {
   const int no = problem_->num_objects();
   if (a >= no) std::swap(a, b);  // a is an object from here on
   if (b < no) return intersection_volume(view.object(a), view.object(b));
-  return parts_overlap(view.human(b - no), view.object(a));
+  return problem_->human_collision_fraction * parts_overlap(view.human(b - no), view.object(a));
 }
 
 double CollisionTerm::outside_volume(const StateView& view, int e) const {

@@ -2,7 +2,9 @@
 //   sum over objects and humans of their volume outside the room
 // + sum over object-human pairs not linked by an interaction of their overlap volume
 // + sum over object pairs where neither can be a container of their overlap volume.
-// A human's volume is its five body boxes (human_volume.h).
+// A human's volume is its five body boxes (human_volume.h); a person's overlap with an
+// object counts Problem::human_collision_fraction of its volume (the boxes are a rough
+// envelope of a body that leans over tables and reaches into shelves).
 //
 // local() finds the overlapping neighbours of the moved node through a uniform grid on
 // the floor plane (cells about as wide as the mean entity), so its cost depends on the

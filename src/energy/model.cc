@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "energy/collision.h"
+#include "energy/evidence.h"
 #include "energy/hoi.h"
 #include "energy/human_2d.h"
 #include "energy/object_2d.h"
@@ -13,7 +14,7 @@ namespace holistic {
 
 std::string_view term_name(int t) {
   static constexpr std::array<std::string_view, kNumTerms> names = {
-      "support", "collision", "hoi", "objects_2d", "humans_2d", "prior"};
+      "support", "collision", "hoi", "objects_2d", "humans_2d", "prior", "evidence"};
   return names[t];
 }
 
@@ -25,6 +26,7 @@ double EnergyWeights::operator[](int t) const {
     case kObjects2d: return objects_2d;
     case kHumans2d: return humans_2d;
     case kPrior: return prior;
+    case kEvidence: return evidence;
   }
   return 0.0;
 }
@@ -49,6 +51,7 @@ EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors, 
   terms_[kObjects2d] = std::make_unique<Object2dTerm>(shape);
   terms_[kHumans2d] = std::make_unique<Human2dTerm>();
   terms_[kPrior] = std::make_unique<PriorTerm>();
+  terms_[kEvidence] = std::make_unique<EvidenceTerm>();
   enabled_.fill(true);
 }
 

@@ -15,11 +15,11 @@
 
 namespace holistic {
 
-enum TermId : int { kSupport = 0, kCollision, kHoi, kObjects2d, kHumans2d, kPrior, kNumTerms };
+enum TermId : int { kSupport = 0, kCollision, kHoi, kObjects2d, kHumans2d, kPrior, kEvidence, kNumTerms };
 std::string_view term_name(int term);
 
 // Balancing factors. Units: support per (1 + metre), collision per m^3, hoi per nat,
-// objects_2d per (1 - GIoU), humans_2d per pixel, prior per nat. objects_2d stays at 4
+// objects_2d per (1 - GIoU), humans_2d per pixel, prior per nat, evidence per nat. objects_2d stays at 4
 // though 8 fits amodal synthetic boxes better (depth 0.235 -> 0.232 m): a real
 // detector's box of a table behind chairs stops above its hidden legs, and at 8 the fit
 // to it lifts the table off the floor (0.28 m on Total3D demo 2).
@@ -30,6 +30,7 @@ struct EnergyWeights {
   double objects_2d = 4.0;
   double humans_2d = 1.0;
   double prior = 0.5;
+  double evidence = 1.0;
   // Each finite and >= 0; on failure returns false and says why.
   bool validate(std::string* error) const;
   double operator[](int term) const;

@@ -42,6 +42,28 @@ struct HoiEdge {
   int object = -1;
 };
 
+// A measured 3D box (evidence.h): the box and its spreads; absent when a spread is 0.
+struct BoxEvidence {
+  YawBox box;                              // world frame, metres
+  Vec3 center_std_m = Vec3::Zero();        // world x, y, z
+  double size_log_std = 0.0;               // of each size
+  bool present() const { return center_std_m.minCoeff() > 0 && size_log_std > 0; }
+};
+
+// A measured pelvis position (world frame, metres); absent when a spread is 0.
+struct PelvisEvidence {
+  Vec3 pelvis_in_world = Vec3::Zero();
+  Vec3 std_m = Vec3::Zero();
+  bool present() const { return std_m.minCoeff() > 0; }
+};
+
+// A measured camera: pitch and roll (rad) and height above the floor (m); each part
+// absent when its spread is 0.
+struct CameraEvidence {
+  double pitch_rad = 0, roll_rad = 0, angle_std_rad = 0;
+  double height_m = 0, height_std_m = 0;
+};
+
 struct ObjectObservation {
   std::optional<Rect2> bbox2d;  // detection, pixels
   double score = 1.0;
@@ -55,12 +77,14 @@ struct ObjectObservation {
   // The yaw (rad) of the box inference started from, or NaN. A bounding box says little
   // about yaw, so the prior term holds it near this estimate (Problem::yaw_init_std_rad).
   double yaw_init_rad = std::numeric_limits<double>::quiet_NaN();
+  BoxEvidence box_evidence;  // the input box as a measurement (evidence.h), if it is one
 };
 
 struct HumanObservation {
   bool has_keypoints = false;
   Keypoints2 keypoints;                           // pixels, 17 joints, confidence 0 = missing
   std::array<double, kNumActions> actions{};      // probabilities
+  PelvisEvidence pelvis_evidence;                 // the input pose as a measurement, if it is one
 };
 
 // Everything the energy holds fixed while sampling.
@@ -82,6 +106,10 @@ struct Problem {
   // Nats above its Gaussian's minimum at which an interaction factor levels off (0: the
   // paper's pure Gaussian); see hoi.h. 4.5 nats is 3 standard deviations.
   double hoi_outlier_nats = 4.5;
+  CameraEvidence camera_evidence;  // the input camera as a measurement, if it is one
+  // Share of a person's overlap volume with an object that the collision term counts
+  // (collision.h).
+  double human_collision_fraction = 1.0;
   // Object and human nodes the sampler may move (all of them unless a phase holds some
   // still); see reset_movable().
   std::vector<NodeId> movable;

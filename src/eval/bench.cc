@@ -80,11 +80,13 @@ Scene truth_in(const Scene& result, const Scene& truth) {
 
 double scene_energy(const Scene& scene, const InferOptions& options, TermValues* terms) {
   ConvertedScene c = to_problem(scene, CategoryTable::builtin());
-  // The walls' and yaws' priors are about the state inference started from, which a
-  // lone document does not have; its own would score 0 for every scene alike.
+  // The walls' and yaws' priors and the 3D evidence are about the state inference
+  // started from, which a lone document does not have; its own would score 0 for every
+  // scene alike.
   c.problem.has_layout_observation = false;
   c.problem.yaw_init_std_rad = 0;
   c.problem.hoi_outlier_nats = options.hoi_outlier_nats;
+  c.problem.human_collision_fraction = options.human_collision_fraction;
   EnergyModel model(options.weights, HoiPriors::builtin(),
                     options.objects_2d_hull ? Object2dShape::kHull : Object2dShape::kRect);
   if (!options.use_physics) {

@@ -1,5 +1,6 @@
 #include "eval/real_bench.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -38,6 +39,8 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
   BenchOptions b;
   b.infer = infer;
   b.threads = options.threads;
+  b.diagnose = options.diagnose;
+  b.keep_scenes = options.keep_scenes;
   route.bench = run_bench(
       static_cast<int>(cases.size()),
       [&](int k) { return BenchCase{cases[k].name, start(cases[k], k), cases[k].truth}; }, b,
@@ -54,6 +57,18 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
       m[v] = real_metrics(scenes);
     }
     route.metrics.push_back(m);
+    if (!route.bench.diagnosed) continue;
+    std::array<double, kNumTerms + 1> gap{};
+    int n = 0;
+    for (size_t k = 0; k < cases.size(); ++k) {
+      if (g != route.groups.size() && route.case_group[k] != route.groups[g]) continue;
+      const EnergyCheck& e = route.bench.scenes[k].energy[kFullModel];
+      for (int t = 0; t < kNumTerms; ++t) gap[t] += e.truth[t] - e.result[t];
+      gap[kNumTerms] += e.truth_total - e.result_total;
+      ++n;
+    }
+    for (double& x : gap) x /= std::max(n, 1);
+    route.energy_gap.push_back(gap);
   }
   return route;
 }
@@ -240,7 +255,17 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
         options.infer, options, progress));
   if (options.observations) {
     const InferOptions run = run_infer_options(options.infer, options.init);
-    auto start = [&](const RealCase& c, int) { return initial_from_observations(c.observations, options.init); };
+    auto start = [&](const RealCase& c, int) {
+      if (options.camera_given) {
+        Scene o = c.observations;
+        o.camera.cam_from_world = c.truth.camera.cam_from_world;
+        o.has_rotation = true;
+        SceneInitOptions io = options.init;
+        if (c.truth.layout) io.camera.known_height_m = -c.truth.layout->bottom_z();
+        return initial_from_observations(o, io);
+      }
+      return initial_from_observations(c.observations, options.init);
+    };
     result.routes.push_back(run_route("observations", cases, start, run, options, progress));
     if (fs::is_directory(i3db_dir)) {
       const std::vector<RealCase> lcr =
@@ -289,6 +314,19 @@ std::string real_bench_tables(const RealBenchResult& r) {
                       fmt(m.roll_err_deg, "%.2f").c_str(), fmt(m.camera_height_err_m, "%.3f").c_str(),
                       fmt(m.camera_height_bias_m, "%+.3f").c_str());
         out += line;
+      }
+    }
+    if (!route.energy_gap.empty()) {
+      out += "  energy at the truth minus at the result (full model; unweighted terms, weighted total):\n";
+      for (size_t g = 0; g < route.energy_gap.size(); ++g) {
+        std::snprintf(line, sizeof line, "  %-16s total %+8.2f |", g < route.groups.size() ? route.groups[g].c_str() : "all",
+                      route.energy_gap[g][kNumTerms]);
+        out += line;
+        for (int t = 0; t < kNumTerms; ++t) {
+          std::snprintf(line, sizeof line, " %s %+.2f", std::string(term_name(t)).c_str(), route.energy_gap[g][t]);
+          out += line;
+        }
+        out += "\n";
       }
     }
     out += "\n";

@@ -33,6 +33,12 @@ struct RealBenchOptions {
   SceneInitOptions init;           // the observations route's init (and run's options)
   int threads = 2;
   bool perturbed = true, observations = true, total3d = true;
+  // Also compare each full-model result's energy with the truth's (bench.h's diagnose).
+  bool diagnose = false;
+  bool keep_scenes = false;
+  // The observations route with the true camera (rotation and height) given to init: what
+  // the objects and people reach when the camera is right.
+  bool camera_given = false;  // keep every variant's scene and the truth (SceneBench::scenes)
   bool validate(std::string* error) const;
 };
 
@@ -53,6 +59,9 @@ struct RealRoute {
   BenchResult bench;
   // [group (groups order, then all)][variant]
   std::vector<std::array<RealMetrics, kNumVariants>> metrics;
+  // With diagnose, [group (then all)]: mean over scenes of (truth - result) per
+  // unweighted term and of the weighted total, full model.
+  std::vector<std::array<double, kNumTerms + 1>> energy_gap;
 };
 
 struct Total3dCheck {

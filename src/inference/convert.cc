@@ -126,6 +126,32 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
   return out;
 }
 
+void set_evidence(const Scene& scene, const EvidenceSpreads& e, ConvertedScene* c) {
+  Problem& P = c->problem;
+  const SceneState& S = c->state;
+  // The document's own spreads where it gives them.
+  for (int i = 0; i < P.num_objects(); ++i) {
+    BoxEvidence& b = P.objects[i].box_evidence;
+    const auto& given = scene.objects[i].box3d_std;
+    b.box = S.objects[i];
+    b.center_std_m = given ? given->center_m : Vec3(e.object_x_m, e.object_y_m, e.object_z_m);
+    b.size_log_std = given ? given->size_log : e.object_size_log;
+  }
+  for (int j = 0; j < P.num_humans(); ++j) {
+    PelvisEvidence& p = P.humans[j].pelvis_evidence;
+    const auto& given = scene.humans[j].pelvis_std_m;
+    p.pelvis_in_world = S.humans[j].pose.pelvis_in_world;
+    p.std_m = given ? *given : Vec3(e.human_x_m, e.human_y_m, e.human_z_m);
+  }
+  CameraEvidence& cam = P.camera_evidence;
+  cam.pitch_rad = S.camera.pitch_rad;
+  cam.roll_rad = S.camera.roll_rad;
+  const auto& given = scene.camera_std;
+  cam.angle_std_rad = !scene.has_rotation ? 0.0 : given ? given->angle_rad : e.camera_angle_rad;
+  cam.height_m = -S.layout.bottom_z();
+  cam.height_std_m = !scene.layout ? 0.0 : given ? given->height_m : e.camera_height_m;
+}
+
 void from_state(const SceneState& S, const Problem& P, Scene* scene) {
   scene->camera.K = S.camera.camera.K;
   scene->camera.cam_from_world = S.camera.camera.cam_from_world;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "energy/state.h"
+#include "inference/options.h"
 #include "scene/categories.h"
 #include "scene/scene.h"
 
@@ -31,6 +32,11 @@ void set_category_priors(const Category& category, ObjectObservation* observatio
 // Builds the problem and the initial state. A missing layout becomes the smallest room
 // (with a 0.5 m margin) around the objects and people, its floor at their lowest point.
 ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories);
+
+// The input state as a measurement (energy/evidence.h): every object's box, every
+// person's pelvis and the camera (its height only when the scene has a layout), with
+// `spreads`. Call on the scene `converted` was made from, before sampling.
+void set_evidence(const Scene& scene, const EvidenceSpreads& spreads, ConvertedScene* converted);
 
 // Writes the state and the relations back into `scene` (objects created top-down must
 // already have been appended to scene->objects, in the problem's order).

@@ -17,6 +17,16 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("weights.objects_2d", o.weights.objects_2d);
   fn("weights.humans_2d", o.weights.humans_2d);
   fn("weights.prior", o.weights.prior);
+  fn("weights.evidence", o.weights.evidence);
+  fn("evidence.object_x_m", o.evidence.object_x_m);
+  fn("evidence.object_y_m", o.evidence.object_y_m);
+  fn("evidence.object_z_m", o.evidence.object_z_m);
+  fn("evidence.object_size_log", o.evidence.object_size_log);
+  fn("evidence.human_x_m", o.evidence.human_x_m);
+  fn("evidence.human_y_m", o.evidence.human_y_m);
+  fn("evidence.human_z_m", o.evidence.human_z_m);
+  fn("evidence.camera_angle_rad", o.evidence.camera_angle_rad);
+  fn("evidence.camera_height_m", o.evidence.camera_height_m);
   for (auto [name, p] : {std::pair{"phase1", &o.phase1}, std::pair{"phase3", &o.phase3},
                          std::pair{"phase4", &o.phase4}}) {
     fn(std::string(name) + ".t_start", p->t_start);
@@ -49,6 +59,7 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("steps.slide_log", o.steps.slide_log);
   fn("top_down_threshold", o.top_down_threshold);
   fn("hoi_outlier_nats", o.hoi_outlier_nats);
+  fn("human_collision_fraction", o.human_collision_fraction);
 }
 
 template <typename Options, typename Fn>
@@ -100,6 +111,12 @@ bool InferOptions::validate(std::string* error) const {
 void InferOptions::update_from_json(const nlohmann::json& config) {
   if (!config.is_object()) throw std::runtime_error("/: the config must be a JSON object");
   nlohmann::json flat = config.flatten();
+  // flatten() writes an empty object as a null leaf: an empty group sets nothing.
+  for (auto it = flat.begin(); it != flat.end();) {
+    const nlohmann::json::json_pointer ptr(it.key());
+    if (it->is_null() && config.contains(ptr) && config.at(ptr).is_object()) it = flat.erase(it);
+    else ++it;
+  }
   auto take = [&](const std::string& name, auto& field) {
     std::string pointer = "/" + name;
     for (auto& ch : pointer)

@@ -36,11 +36,31 @@ struct StepSizes {
   double min_step_fraction = 0.15;
 };
 
+// Spreads of the input state as a measurement (energy/evidence.h): the input's boxes,
+// pelvises and camera are held near where they were with these standard deviations,
+// unless the document gives its own (docs/scene-format.md, "3D evidence"). World x is
+// across the camera's heading, y along it, z up; metres, log units, radians. 0 turns a
+// part off.
+//
+// Objects: a box from a 3D detector or a user is off by a few decimetres, least in height
+// (it stands on something). People: off by default, as the 2D keypoints, the floor and
+// the interactions place a person better than a rough start does (on the real-data
+// benchmark the pelvis evidence raised the pose error). Camera: a few degrees and
+// centimetres.
+struct EvidenceSpreads {
+  double object_x_m = 0.5, object_y_m = 0.5, object_z_m = 0.15;
+  double object_size_log = 0.2;
+  double human_x_m = 0.0, human_y_m = 0.0, human_z_m = 0.0;
+  double camera_angle_rad = 0.05;
+  double camera_height_m = 0.15;
+};
+
 struct InferOptions {
   std::uint64_t seed = 1;
   bool use_hoi = true;      // false: the paper's "w/o HOI" ablation
   bool use_physics = true;  // false: the paper's "w/o physics" ablation (support, collision)
   EnergyWeights weights;
+  EvidenceSpreads evidence;
 
   PhaseSchedule phase1{8000, 0.3, 0.005};  // physics + likelihood, no interactions
   PhaseSchedule phase3{8000, 0.1, 0.005};  // full energy
@@ -67,6 +87,10 @@ struct InferOptions {
   // pure Gaussian; 4.5: at 3 standard deviations); see energy/hoi.h.
   double hoi_outlier_nats = 4.5;
 
+  // Share of a person's overlap with an object that counts as collision (energy/collision.h).
+  // 0.25: a person standing among real furniture overlaps its amodal boxes with the
+  // body's boxes (reaching into a shelf, knees under a table) by several litres.
+  double human_collision_fraction = 0.25;
   double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
   double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
   double scene_scale_probability = 0.01;  // of the global moves (scale, tilt)

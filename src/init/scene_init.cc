@@ -101,7 +101,13 @@ bool SceneInitOptions::validate(std::string* error) const {
     return false;
   }
   for (auto [name, v] : {std::pair{"run_layout_wall_std_m", run_layout_wall_std_m},
-                         std::pair{"run_yaw_init_std_rad", run_yaw_init_std_rad}})
+                         std::pair{"run_yaw_init_std_rad", run_yaw_init_std_rad},
+                         std::pair{"estimate_box_std.size_log", estimate_box_std.size_log},
+                         std::pair{"estimate_camera_std.angle_rad", estimate_camera_std.angle_rad},
+                         std::pair{"estimate_camera_std.height_m", estimate_camera_std.height_m},
+                         std::pair{"estimate_box_std.center_m.x", estimate_box_std.center_m.x()},
+                         std::pair{"estimate_box_std.center_m.y", estimate_box_std.center_m.y()},
+                         std::pair{"estimate_box_std.center_m.z", estimate_box_std.center_m.z()}})
     if (!(v >= 0) || !std::isfinite(v)) {
       if (error) *error = std::string(name) + " must be a finite number >= 0";
       return false;
@@ -217,6 +223,19 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
       for (const SupportRelation& r : chosen)
         if (r.child == obj.id) s.support.push_back(r);
     }
+  }
+  // 6. What init estimated is marked with its spreads (not evidence, by default).
+  for (size_t i = 0; i < s.objects.size(); ++i)
+    if (s.objects[i].box3d && !observations.objects[i].box3d && !s.objects[i].box3d_std)
+      s.objects[i].box3d_std = o.estimate_box_std;
+  for (size_t j = 0; j < s.humans.size(); ++j)
+    if (s.humans[j].pose && !observations.humans[j].pose && !s.humans[j].pelvis_std_m)
+      s.humans[j].pelvis_std_m = Vec3::Zero();
+  if (rep.camera.source != "given" && !s.camera_std) {
+    CameraSpread c = o.estimate_camera_std;
+    // A given rotation stays a measurement; only the height was estimated.
+    if (rep.camera.source == "given_rotation") c.angle_rad = InferOptions{}.evidence.camera_angle_rad;
+    s.camera_std = c;
   }
   rep.layout_ms += lap();
   rep.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -48,6 +48,13 @@ struct SceneInitOptions {
   // and inference is left free to revise it (infer's default, 0.3 rad, held init's
   // yaws and its depth error rose from 0.123 to 0.158 m on the synthetic scenes).
   double run_yaw_init_std_rad = 0.0;
+  // The spreads init writes for what it estimated (box3d_std of each box it placed,
+  // camera.pose_std of a camera it estimated; docs/scene-format.md, "3D evidence"). Zero:
+  // init's estimates come from the same 2D observations inference scores, so they are no
+  // evidence of their own, and `holistic infer` on init's output (as `run`) does not hold
+  // them in place.
+  BoxSpread estimate_box_std;
+  CameraSpread estimate_camera_std;
 
   bool validate(std::string* error) const;
 };

@@ -123,6 +123,23 @@ class Checker {
     return b;
   }
 
+  double spread(const json& v, const std::string& path) const {
+    const double x = number(v, path);
+    if (x < 0.0) fail(path, "a standard deviation must be >= 0, got " + format_number(x));
+    return x;
+  }
+  Vec3 spread3(const json& v, const std::string& path) const {
+    array(v, path, 3);
+    return Vec3(spread(v[0], path_join(path, 0)), spread(v[1], path_join(path, 1)), spread(v[2], path_join(path, 2)));
+  }
+  BoxSpread box_spread(const json& v, const std::string& path) const {
+    object(v, path);
+    BoxSpread s;
+    s.center_m = spread3(required(v, path, "center_m"), path_join(path, "center_m"));
+    s.size_log = spread(required(v, path, "size_log"), path_join(path, "size_log"));
+    return s;
+  }
+
   Rect2 bbox2d(const json& v, const std::string& path) const {
     array(v, path, 4);
     Rect2 r{number(v[0], path_join(path, 0)), number(v[1], path_join(path, 1)),
@@ -178,6 +195,13 @@ void read_camera(const Checker& c, const json& doc, Scene* scene) {
     scene->camera.cam_from_world = level_cam_from_world();
     scene->has_rotation = false;
   }
+  if (const json* sd = c.optional(cam, "pose_std")) {
+    c.object(*sd, "/camera/pose_std");
+    CameraSpread s;
+    s.angle_rad = c.spread(c.required(*sd, "/camera/pose_std", "angle_rad"), "/camera/pose_std/angle_rad");
+    s.height_m = c.spread(c.required(*sd, "/camera/pose_std", "height_m"), "/camera/pose_std/height_m");
+    scene->camera_std = s;
+  }
 }
 
 void read_image(const Checker& c, const json& doc, Scene* scene) {
@@ -220,6 +244,7 @@ void read_objects(const Checker& c, const json& doc, Scene* scene, std::set<std:
     if (const json* s = c.optional(e, "score"))
       o.score = c.unit_interval(*s, path_join(path, "score"));
     if (const json* b = c.optional(e, "box3d")) o.box3d = c.box3d(*b, path_join(path, "box3d"));
+    if (const json* b = c.optional(e, "box3d_std")) o.box3d_std = c.box_spread(*b, path_join(path, "box3d_std"));
     if (const json* s = c.optional(e, "source")) {
       o.source = c.string(*s, path_join(path, "source"));
       if (o.source != "detected" && o.source != "top_down") {
@@ -282,6 +307,7 @@ void read_humans(const Checker& c, const json& doc, Scene* scene, std::set<std::
       for (int k = 0; k < kNumJoints; ++k) joints[k] = c.vec3((*j)[k], path_join(jp, k));
       h.pose = HumanPose::from_joints(joints);
     }
+    if (const json* p = c.optional(e, "pelvis_std_m")) h.pelvis_std_m = c.spread3(*p, path_join(path, "pelvis_std_m"));
     if (const json* a = c.optional(e, "actions")) {
       const std::string ap = path_join(path, "actions");
       c.object(*a, ap);

@@ -111,6 +111,10 @@ void write_camera(const Scene& scene, json* out) {
     cam.erase("pitch");
     cam.erase("roll");
   }
+  if (scene.camera_std)
+    cam["pose_std"] = {{"angle_rad", scene.camera_std->angle_rad}, {"height_m", scene.camera_std->height_m}};
+  else
+    cam.erase("pose_std");
 }
 
 void write_objects(const Scene& scene, json* out) {
@@ -134,6 +138,10 @@ void write_objects(const Scene& scene, json* out) {
     } else {
       e.erase("box3d");
     }
+    if (o.box3d_std)
+      e["box3d_std"] = {{"center_m", vec_json(o.box3d_std->center_m)}, {"size_log", o.box3d_std->size_log}};
+    else
+      e.erase("box3d_std");
     if (e.contains("source") || o.source != "detected") e["source"] = o.source;
     list.push_back(std::move(e));
   }
@@ -163,6 +171,8 @@ void write_humans(const Scene& scene, json* out) {
     } else {
       e.erase("joints3d");
     }
+    if (h.pelvis_std_m) e["pelvis_std_m"] = vec_json(*h.pelvis_std_m);
+    else e.erase("pelvis_std_m");
     if (!h.actions.empty() || e.contains("actions")) e["actions"] = h.actions;
     list.push_back(std::move(e));
   }

@@ -23,6 +23,21 @@ struct ImageInfo {
   int height = 0;
 };
 
+// How far a box given in the input may be off, as a measurement (a 3D detector's output,
+// a user's start): standard deviations of its centre along world x, y, z (metres) and of
+// the log of each size. 0 everywhere: the box is a guess, not evidence (what init writes
+// for the boxes it estimates from the 2D observations).
+struct BoxSpread {
+  Vec3 center_m = Vec3::Zero();
+  double size_log = 0.0;
+};
+
+// Likewise for the camera given in the input: pitch and roll (rad) and height (m).
+struct CameraSpread {
+  double angle_rad = 0.0;
+  double height_m = 0.0;
+};
+
 struct SceneObject {
   std::string id;
   std::string label;        // lower-case category name as given
@@ -30,6 +45,7 @@ struct SceneObject {
   std::optional<Rect2> bbox2d;  // the detection, pixels
   double score = 1.0;       // detector confidence in [0, 1]
   std::optional<YawBox> box3d;  // world frame
+  std::optional<BoxSpread> box3d_std;  // box3d as a measurement; absent: infer's default
   std::string source = "detected";  // or "top_down"
 };
 
@@ -39,6 +55,9 @@ struct SceneHuman {
   std::vector<Vec3> keypoints_raw;   // [u, v, score] in keypoint_layout order
   Keypoints2 keypoints;              // mapped onto the 17 joints (confidence 0 = missing)
   std::optional<HumanPose> pose;     // from joints3d
+  // The pose's pelvis as a measurement: standard deviations along world x, y, z (m);
+  // absent: infer's default; zeros: not evidence.
+  std::optional<Vec3> pelvis_std_m;
   std::map<std::string, double> actions;  // label -> probability in [0, 1]
 };
 
@@ -56,6 +75,7 @@ struct Scene {
   std::optional<ImageInfo> image;
   Camera camera;
   bool has_rotation = false;   // cam_from_world (or pitch/roll) was given
+  std::optional<CameraSpread> camera_std;  // the camera as a measurement (camera.pose_std)
   std::optional<YawBox> layout;
   std::vector<SceneObject> objects;
   std::vector<SceneHuman> humans;
