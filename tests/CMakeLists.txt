@@ -37,6 +37,7 @@ holistic_test(learn holistic_synth)
 holistic_test(eval holistic_synth)
 holistic_test(render holistic_synth)
 holistic_test(synth holistic_eval)
+holistic_named_test(synth_world synth holistic_eval)
 
 # The tool itself, run as a process.
 if(TARGET holistic)

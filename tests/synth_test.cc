@@ -1,7 +1,8 @@
 // Synth layer: generated scenes are valid documents with physically consistent truth
 // (support, no collisions, people in view, interactions at their objects), the
 // observations carry no 3D, the noise model behaves as configured, and everything is
-// deterministic per seed.
+// deterministic per seed. The shifted world (SynthWorld::kShifted) passes the same
+// checks of consistency; synth_world_test.cc checks how it differs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,6 +32,17 @@ const std::vector<SynthScene>& default_scenes() {
   return s;
 }
 
+SynthOptions shifted_options() {
+  SynthOptions o;
+  o.world = SynthWorld::kShifted;
+  return o;
+}
+
+const std::vector<SynthScene>& shifted_scenes() {
+  static const std::vector<SynthScene> s = scenes(30, shifted_options());
+  return s;
+}
+
 TEST(Synth, SameSeedSameScenesAndSeedRangesCompose) {
   SynthOptions a;
   a.seed = 5;
@@ -44,16 +56,20 @@ TEST(Synth, SameSeedSameScenesAndSeedRangesCompose) {
   EXPECT_NE(first, scene_to_json(generate_scene(a, 4).initial).dump());
 }
 
-TEST(Synth, CamerasAndRoomsFollowTheSunRgbdRanges) {
-  for (const SynthScene& s : default_scenes()) {
+// Camera heights (m) and angles (degrees) within the given ranges; SUN RGB-D intrinsics;
+// the camera inside its room.
+void expect_cameras_in(const std::vector<SynthScene>& all, double min_height, double max_height, double min_pitch,
+                       double max_pitch, double max_roll) {
+  constexpr double kDeg = M_PI / 180;
+  for (const SynthScene& s : all) {
     double pitch, roll;
     pitch_roll_from_cam_from_world(s.truth.camera.cam_from_world, &pitch, &roll);
-    EXPECT_GE(pitch, -30.0 * M_PI / 180 - 1e-9);
-    EXPECT_LE(pitch, 5.0 * M_PI / 180 + 1e-9);
-    EXPECT_LE(std::abs(roll), 5.0 * M_PI / 180 + 1e-9);
+    EXPECT_GE(pitch, min_pitch * kDeg - 1e-9);
+    EXPECT_LE(pitch, max_pitch * kDeg + 1e-9);
+    EXPECT_LE(std::abs(roll), max_roll * kDeg + 1e-9);
     const double height = -s.truth.layout->bottom_z();
-    EXPECT_GE(height, 1.0);
-    EXPECT_LE(height, 1.8);
+    EXPECT_GE(height, min_height);
+    EXPECT_LE(height, max_height);
     const int w = s.truth.image->width;
     EXPECT_TRUE(w == 730 || w == 640) << w;
     EXPECT_GT(s.truth.camera.K(0, 0), 500);
@@ -62,10 +78,15 @@ TEST(Synth, CamerasAndRoomsFollowTheSunRgbdRanges) {
   }
 }
 
-TEST(Synth, TruthIsPhysicallyConsistent) {
+TEST(Synth, CamerasAndRoomsFollowTheSunRgbdRanges) { expect_cameras_in(default_scenes(), 1.0, 1.8, -30, 5, 5); }
+TEST(Synth, ShiftedCamerasStandLowAndHighAndTiltFurther) {
+  expect_cameras_in(shifted_scenes(), 0.8, 2.3, -45, 12, 8);
+}
+
+void expect_physically_consistent(const std::vector<SynthScene>& all) {
   const CategoryTable& cats = CategoryTable::builtin();
   int on_objects = 0, on_walls = 0, humans = 0;
-  for (const SynthScene& sc : default_scenes()) {
+  for (const SynthScene& sc : all) {
     const Scene& s = sc.truth;
     ASSERT_GE(s.objects.size(), 2u) << sc.name;
     ASSERT_GE(s.humans.size(), 1u) << sc.name;
@@ -119,34 +140,40 @@ TEST(Synth, TruthIsPhysicallyConsistent) {
   EXPECT_GE(humans, 40);
 }
 
-TEST(Synth, PeopleDoRealisticActionsNextToTheirObjects) {
+TEST(Synth, TruthIsPhysicallyConsistent) { expect_physically_consistent(default_scenes()); }
+TEST(Synth, ShiftedTruthIsPhysicallyConsistent) { expect_physically_consistent(shifted_scenes()); }
+
+void expect_actions_next_to_their_objects(const std::vector<SynthScene>& all) {
   const HoiPriors& priors = HoiPriors::builtin();
   std::map<std::string, int> seen;
-  for (const SynthScene& sc : default_scenes()) {
+  for (const SynthScene& sc : all) {
     const Scene& s = sc.truth;
     for (const HoiRelation& r : s.hoi) {
       ++seen[r.action];
       const SceneHuman& h = s.humans[s.find_human(r.human)];
       EXPECT_EQ(h.actions.count(r.action), 1u);
       const Action a = *parse_action(r.action);
-      const YawBox& b = *s.objects[s.find_object(r.object)].box3d;
-      EXPECT_TRUE(CategoryTable::builtin().takes_part_in(s.objects[s.find_object(r.object)].category, r.action));
-      // The object is near the prior's best place: within 0.3 m for hand objects; a seat
-      // or table may be further, as a chair is pushed back until it clears the table and
-      // a stool is sat on at its top, lower than the prior's chair-like centre.
+      const SceneObject& o = s.objects[s.find_object(r.object)];
+      EXPECT_TRUE(CategoryTable::builtin().takes_part_in(o.category, r.action));
+      // The object's anchor (its centre; a seat's surface as the model reads it, half a
+      // chair's or sofa's box up and a stool's top) is near the prior's best place:
+      // within 0.3 m for hand objects, 0.35 m for seats (the shifted world's seats are
+      // not where the model's fraction of the box puts them), 0.45 m for tables (a chair
+      // is pushed back until it clears the table).
       const HoiPrior& prior = priors[a];
+      const Vec3 anchor = prior.anchor_of(*o.box3d, o.label == "chair" || o.label == "sofa" ? 0.45 / 0.85 : 1.0);
       const Joints3 j = h.pose->joints_in_world();
       double d = INFINITY;
       if (prior.nearest) {
         for (int k : prior.key_joints) {
           Joints3 only = j;
           for (int other : prior.key_joints) only[other] = j[k];
-          d = std::min(d, (b.center - prior.best_anchor(only, h.pose->yaw)).norm());
+          d = std::min(d, (anchor - prior.best_anchor(only, h.pose->yaw)).norm());
         }
       } else {
-        d = (b.center - prior.best_anchor(j, h.pose->yaw)).norm();
+        d = (anchor - prior.best_anchor(j, h.pose->yaw)).norm();
       }
-      EXPECT_LT(d, a == kSit || a == kSitAt ? 0.45 : 0.3) << sc.name << " " << r.human << " " << r.action;
+      EXPECT_LT(d, a == kSitAt ? 0.45 : a == kSit ? 0.35 : 0.3) << sc.name << " " << r.human << " " << r.action;
     }
     for (const SceneHuman& h : s.humans) {
       // Every interaction label of a person has its object; sit_at comes with sit.
@@ -169,8 +196,13 @@ TEST(Synth, PeopleDoRealisticActionsNextToTheirObjects) {
   for (const char* a : {"sit", "sit_at", "use_laptop", "read", "call", "hold"}) EXPECT_GT(seen[a], 0) << a;
 }
 
-TEST(Synth, ObservationsHoldOnly2dAndTheInitialStateIsPerturbed) {
-  for (const SynthScene& sc : default_scenes()) {
+TEST(Synth, PeopleDoRealisticActionsNextToTheirObjects) { expect_actions_next_to_their_objects(default_scenes()); }
+TEST(Synth, ShiftedPeopleDoRealisticActionsNextToTheirObjects) {
+  expect_actions_next_to_their_objects(shifted_scenes());
+}
+
+void expect_2d_observations_and_a_perturbed_start(const std::vector<SynthScene>& all) {
+  for (const SynthScene& sc : all) {
     const Scene& obs = sc.observations;
     EXPECT_FALSE(obs.has_rotation);
     EXPECT_FALSE(obs.layout.has_value());
@@ -199,6 +231,13 @@ TEST(Synth, ObservationsHoldOnly2dAndTheInitialStateIsPerturbed) {
       }
     }
   }
+}
+
+TEST(Synth, ObservationsHoldOnly2dAndTheInitialStateIsPerturbed) {
+  expect_2d_observations_and_a_perturbed_start(default_scenes());
+}
+TEST(Synth, ShiftedObservationsHoldOnly2dAndTheInitialStateIsPerturbed) {
+  expect_2d_observations_and_a_perturbed_start(shifted_scenes());
 }
 
 TEST(Synth, DetectorMissesSmallObjectsMoreAndNoiseSettingsTakeEffect) {
@@ -324,6 +363,17 @@ TEST(Synth, OptionsValidate) {
   o.init.wall_m = NAN;
   EXPECT_FALSE(o.validate(&why));
   EXPECT_THROW(generate_scene(o, 0), std::invalid_argument);
+  o = SynthOptions{};
+  o.world = static_cast<SynthWorld>(7);
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_NE(why.find("world"), std::string::npos);
+  SynthWorld w = SynthWorld::kModelPriors;
+  EXPECT_TRUE(parse_synth_world("shifted", &w));
+  EXPECT_EQ(w, SynthWorld::kShifted);
+  EXPECT_TRUE(parse_synth_world("model-priors", &w));
+  EXPECT_EQ(w, SynthWorld::kModelPriors);
+  EXPECT_FALSE(parse_synth_world("Shifted", &w));
+  EXPECT_EQ(std::string(synth_world_name(SynthWorld::kShifted)), "shifted");
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ struct BenchArgs {
   bool json = false, diagnose = false;
   bool from_observations = false;
   bool modal = false;
+  std::string world = "model-priors";
 };
 
 // The initial state `holistic run` would start inference from: init on the 2D
@@ -95,7 +96,12 @@ int run_bench_command(const BenchArgs& a) {
   options.diagnose = a.diagnose;
   options.keep_scenes = !a.save.empty();
   std::string why;
-  if (a.count < 1 && a.folder.empty()) why = "--count must be at least 1";
+  SynthOptions synth;
+  if (!parse_synth_world(a.world, &synth.world))
+    why = "--world must be model-priors or shifted (got \"" + a.world + "\")";
+  else if (!a.folder.empty() && synth.world != SynthWorld::kModelPriors)
+    why = "--world applies to generated scenes; a --folder's scenes were made by holistic synth already";
+  else if (a.count < 1 && a.folder.empty()) why = "--count must be at least 1";
   else options.validate(&why);
   if (!why.empty()) {
     std::cerr << "holistic bench: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
@@ -105,7 +111,6 @@ int run_bench_command(const BenchArgs& a) {
   std::function<BenchCase(int)> make_case;
   int count = a.count;
   std::vector<std::filesystem::path> dirs;
-  SynthOptions synth;
   synth.seed = a.seed;
   synth.detection.modal = a.modal;
   if (!a.folder.empty()) {
@@ -176,13 +181,15 @@ int run_bench_command(const BenchArgs& a) {
     j["scene_source"] = a.folder.empty() ? "synth seeds " + std::to_string(a.seed) + ".." +
                                                std::to_string(a.seed + count - 1)
                                          : a.folder;
+    if (a.folder.empty()) j["world"] = synth_world_name(synth.world);
     j["infer_seed"] = options.infer.seed;
     j["initial_state"] = a.from_observations ? "init from obs.json" : "init.json";
     std::cout << j.dump(2) << "\n";
   } else {
     if (a.folder.empty())
-      std::cout << "Synthetic scenes, seeds " << a.seed << ".." << a.seed + count - 1 << "; inference seed "
-                << options.infer.seed << " + scene index\n\n";
+      std::cout << "Synthetic scenes" << (synth.world == SynthWorld::kShifted ? " (shifted world)" : "")
+                << ", seeds " << a.seed << ".." << a.seed + count - 1 << "; inference seed " << options.infer.seed
+                << " + scene index\n\n";
     else
       std::cout << "Scenes from " << a.folder << "; inference seed " << options.infer.seed << " + scene index\n\n";
     if (a.from_observations)
@@ -212,6 +219,10 @@ Runner register_bench(CLI::App& app) {
   app.add_flag("--modal", a->modal,
                "Generated scenes with modal detections (the visible part of each object, as real detectors "
                "report; see holistic synth --modal) instead of the whole projection");
+  app.add_option("--world", a->world,
+                 "Generated scenes' world: model-priors (default, the published benchmark: sizes, camera heights "
+                 "and poses from the model's own tables) or shifted (the generator's own tables, which the model "
+                 "never sees; see holistic synth --world and docs/benchmark.md)");
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");
@@ -226,7 +237,8 @@ Runner register_bench(CLI::App& app) {
       "Table 1 compares the detected objects, which every variant holds; objects the detector\n"
       "missed and inference sampled top-down are scored on a row of their own.\n"
       "Results are the same for the same seeds whatever the number of threads.\n"
-      "Example: holistic bench --count 200 --seed 1 --diagnose");
+      "--world shifted measures the model on scenes its priors did not make (no inverse crime).\n"
+      "Example: holistic bench --count 200 --seed 1 --diagnose [--world shifted]");
   return [a]() { return run_bench_command(*a); };
 }
 

@@ -13,6 +13,7 @@ struct SynthArgs {
   int count = 10;
   SynthOptions options;
   double init_scale = 1.0;
+  std::string world = "model-priors";
   bool quiet = false;
 };
 
@@ -26,7 +27,9 @@ void scale_init(InitNoise* n, double f) {
 int run_synth(SynthArgs a) {
   scale_init(&a.options.init, a.init_scale);
   std::string why;
-  if (a.count < 1) why = "--count must be at least 1";
+  if (!parse_synth_world(a.world, &a.options.world))
+    why = "--world must be model-priors or shifted (got \"" + a.world + "\")";
+  else if (a.count < 1) why = "--count must be at least 1";
   else if (!(a.init_scale >= 0 && a.init_scale <= 10)) why = "--init-noise must be in [0, 10]";
   else a.options.validate(&why);
   if (!why.empty()) {
@@ -53,8 +56,9 @@ int run_synth(SynthArgs a) {
   progress.finish();
   if (!a.quiet)
     std::cout << "wrote " << a.count << " scenes (seeds " << a.options.seed << ".." << a.options.seed + a.count - 1
-              << ") to " << a.out << ": " << objects << " objects (" << detected << " detected), " << humans
-              << " people, " << hoi << " interactions\n";
+              << (a.options.world == SynthWorld::kShifted ? ", shifted world" : "") << ") to " << a.out << ": "
+              << objects << " objects (" << detected << " detected), " << humans << " people, " << hoi
+              << " interactions\n";
   return kExitOk;
 }
 
@@ -71,6 +75,11 @@ Runner register_synth(CLI::App& app) {
   app.add_option("-n,--count", a->count, "Number of scenes (default 10)");
   app.add_option("--seed", a->options.seed,
                  "Seed of the first scene (default 1); scene i has seed SEED+i and is named scene_<seed>");
+  app.add_option("--world", a->world,
+                 "Where sizes, camera heights and people come from: model-priors (default, the published "
+                 "benchmark: the model's own category table, camera 1.0-1.8 m, init's pose library) or shifted "
+                 "(the generator's own tables: shifted sizes with wider spreads, cameras 0.8-2.3 m, statures "
+                 "1.50-1.95 m, postures from joint angles; see docs/benchmark.md)");
   app.add_option("--min-people", a->options.min_humans, "Fewest people per scene (default 1)");
   app.add_option("--max-people", a->options.max_humans, "Most people per scene (default 3)");
   app.add_option("--box-jitter", d.box_jitter, "Std of each detected box edge, fraction of the box size (0.04)");
@@ -94,7 +103,9 @@ Runner register_synth(CLI::App& app) {
       "objects are missed more often, some boxes are false), keypoints (h36m17) and action\n"
       "probabilities; no camera rotation, layout or 3D. init.json adds a rough 3D state (the\n"
       "truth perturbed) to start `holistic infer` from. gt.json is the truth with relations.\n"
-      "Example: holistic synth --out bench-scenes --count 200 --seed 1");
+      "--world shifted makes scenes the model's priors did not make (no inverse crime); its\n"
+      "gt.json files say \"world\": \"shifted\" in meta.\n"
+      "Example: holistic synth --out bench-scenes --count 200 --seed 1 [--world shifted]");
   return [a]() { return run_synth(*a); };
 }
 

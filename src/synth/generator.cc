@@ -56,11 +56,32 @@ bool InitNoise::validate(std::string* error) const {
                10.0, error);
 }
 
+const char* synth_world_name(SynthWorld world) {
+  switch (world) {
+    case SynthWorld::kModelPriors:
+      return "model-priors";
+    case SynthWorld::kShifted:
+      return "shifted";
+  }
+  return "unknown";
+}
+
+bool parse_synth_world(const std::string& name, SynthWorld* world) {
+  for (SynthWorld w : {SynthWorld::kModelPriors, SynthWorld::kShifted})
+    if (name == synth_world_name(w)) {
+      *world = w;
+      return true;
+    }
+  return false;
+}
+
 bool SynthOptions::validate(std::string* error) const {
   auto fail = [&](const char* why) {
     if (error) *error = why;
     return false;
   };
+  if (world != SynthWorld::kModelPriors && world != SynthWorld::kShifted)
+    return fail("world must be model-priors or shifted");
   if (min_humans < 0 || max_humans < min_humans || max_humans > 6)
     return fail("people per scene need 0 <= min_humans <= max_humans <= 6");
   if (!(min_visible > 0 && min_visible <= 1)) return fail("min_visible must be in (0, 1]");
@@ -91,7 +112,9 @@ SynthScene generate_scene(const SynthOptions& options, int index) {
   }
   project_observations(&truth);
   for (SceneObject& o : truth.objects) o.score = 1.0;
-  const nlohmann::json meta = {{"generator", "holistic synth"}, {"seed", out.seed}};
+  nlohmann::json meta = {{"generator", "holistic synth"}, {"seed", out.seed}};
+  // Only a shifted scene says so: the published scenes stay byte for byte as they were.
+  if (options.world != SynthWorld::kModelPriors) meta["world"] = synth_world_name(options.world);
   truth.meta = meta;
   synth_detail::make_observations(truth, options, out.seed, &out.observations, &out.initial);
   out.observations.meta = meta;

@@ -52,8 +52,27 @@ struct InitNoise {
   bool validate(std::string* error) const;
 };
 
+// Where the generated world's sizes, camera heights and people come from.
+//   kModelPriors: from the model's own tables: object sizes from the category table
+//     (data/categories.json, the size prior), camera heights 1.0-1.8 m (around the
+//     camera-height prior's 1.3 m), poses from init's pose library with 1.2 cm jitter,
+//     people 1.75 m +- 5 %. The published benchmark; its scenes never change.
+//   kShifted: from the generator's own tables (synth/world.h), which the model never
+//     sees: per-category sizes with shifted means and 1.5-2x the spreads (office
+//     armchairs, tall bookshelves, beds with headboards, low coffee tables ...), absolute
+//     seat heights, cameras from 0.8 to 2.3 m with a wider pitch and roll, statures
+//     1.50-1.95 m with their own limb proportions, and postures built from joint angles
+//     and hand targets instead of the pose library. No inverse crime: the model must cope
+//     with scenes its priors did not make.
+enum class SynthWorld : int { kModelPriors = 0, kShifted = 1 };
+// "model-priors" / "shifted" (the --world flag's values).
+const char* synth_world_name(SynthWorld world);
+// The world of a name above; false for anything else.
+bool parse_synth_world(const std::string& name, SynthWorld* world);
+
 struct SynthOptions {
   std::uint64_t seed = 1;  // scene i of a run is the scene of seed + i: ranges compose
+  SynthWorld world = SynthWorld::kModelPriors;
   int min_humans = 1, max_humans = 3;
   double min_visible = 0.75;   // fraction of each object's projected box inside the image
   double hoi_spread = 0.5;     // placements vary by this fraction of the HOI prior's std

@@ -1,7 +1,8 @@
 // People of a synthetic scene: an action set per person, a pose from the pose library
-// with variation, and a placement <t*, r*, s*> = argmin E_phy + E_hoi relative to the
-// interaction objects (the paper's Synthetic SUN RGB-D recipe), adding the interaction
-// object when the room has none (a laptop on the desk, a phone in the hand).
+// with variation (in the shifted world one from joint angles, posture.cc), and a
+// placement <t*, r*, s*> = argmin E_phy + E_hoi relative to the interaction objects (the
+// paper's Synthetic SUN RGB-D recipe), adding the interaction object when the room has
+// none (a laptop on the desk, a phone in the hand).
 //
 // People do not all sit exactly at the prior's mean: each placement targets an offset
 // drawn from the HOI prior with its std scaled by options.hoi_spread, then a small grid
@@ -14,11 +15,11 @@
 #include "energy/hoi_prior.h"
 #include "init/pose_library.h"
 #include "synth/room.h"
+#include "synth/world.h"
 
 namespace holistic::synth_detail {
 namespace {
 
-enum class Body { kSitAt, kSit, kStand, kWalk, kBend };
 constexpr Action kNoHands = kStand;  // pose_template's arms-hanging choice
 
 struct Activity {
@@ -211,9 +212,30 @@ bool RoomBuilder::add_person(int k) {
     act.hands = table < 0 ? kNoHands : kRead;
 
   HumanPose pose;
-  pose.joint_local = local_pose(act, rng_);
-  pose.scale = 1.0 + 0.05 * clipped_normal(rng_);
   const bool sitting = seat >= 0;
+  const bool shifted = options_.world == SynthWorld::kShifted;
+  // Where the sitter sits, above the seat's bottom; and the pelvis above the seat.
+  double seat_surface = 0, pelvis_above_seat = kSittingPelvisAboveSeatM;
+  if (!shifted) {
+    pose.joint_local = local_pose(act, rng_);
+    pose.scale = 1.0 + 0.05 * clipped_normal(rng_);
+    if (sitting) seat_surface = seat_height(scene_.objects[seat]);
+  } else {
+    // The shifted world's people (world.h): a stature of their own, the seat's real
+    // height, and a posture from joint angles that fits both.
+    pose.scale = draw_stature_m(rng_) / kReferenceStatureM;
+    PostureContext context;
+    context.scale = pose.scale;
+    if (sitting) {
+      const SceneObject& s = scene_.objects[seat];
+      seat_surface = draw_shifted_seat_height(s.label, s.box3d->size.z(), rng_);
+      pelvis_above_seat = kSittingPelvisAboveSeatM * pose.scale * (1.0 + 0.1 * clipped_normal(rng_));
+      context.pelvis_above_floor_m = s.box3d->bottom_z() - floor_ + seat_surface + pelvis_above_seat;
+      if (table >= 0)
+        context.table_above_pelvis_m = scene_.objects[table].box3d->top_z() - floor_ - context.pelvis_above_floor_m;
+    }
+    pose.joint_local = shifted_posture(act.body, act.hands, context, rng_);
+  }
 
   // Targets in the person frame for the furniture interactions.
   Vec3 sit_target = Vec3::Zero(), at_target = Vec3::Zero();
@@ -233,9 +255,10 @@ bool RoomBuilder::add_person(int k) {
     base_yaw += 0.05 * clipped_normal(rng_);
     sit_target = draw_offset(priors[kSit], options_.hoi_spread, rng_);
     base_pelvis = s.center - rotate_z(sit_target, base_yaw);
-    // Unscaled offsets: a document keeps world joints only and reads back with scale 1, so
-    // the seat drop and ankle height are what the scale-1 reading of the truth sees.
-    base_pelvis.z() = s.bottom_z() + seat_height(scene_.objects[seat]) + kSittingPelvisAboveSeatM;
+    // Default world: unscaled offsets, as a document keeps world joints only and reads
+    // back with scale 1, so the seat drop and ankle height are what the scale-1 reading of
+    // the truth sees. The shifted world's drop grows with the body (and varies).
+    base_pelvis.z() = s.bottom_z() + seat_surface + pelvis_above_seat;
   }
 
   // The grid search: collisions with everything the person does not interact with, the

@@ -9,6 +9,7 @@
 
 #include "energy/hoi_prior.h"
 #include "synth/room.h"
+#include "synth/world.h"
 
 namespace holistic::synth_detail {
 
@@ -35,9 +36,15 @@ void RoomBuilder::make_room() {
   scene_.image = ImageInfo{"", sensor.w, sensor.h};
   const double cx = 0.5 * sensor.w + rng_.uniform(-6, 6), cy = 0.5 * sensor.h + rng_.uniform(-6, 6);
   scene_.camera.K << sensor.f, 0, cx, 0, sensor.f, cy, 0, 0, 1;
-  const double height = rng_.uniform(1.0, 1.8);
-  const double pitch = rng_.uniform(-30.0, 5.0) * M_PI / 180.0;
-  const double roll = rng_.uniform(-5.0, 5.0) * M_PI / 180.0;
+  double height, pitch, roll;
+  if (options_.world == SynthWorld::kShifted) {
+    const CameraDraw c = draw_shifted_camera(rng_);
+    height = c.height_m, pitch = c.pitch_rad, roll = c.roll_rad;
+  } else {
+    height = rng_.uniform(1.0, 1.8);
+    pitch = rng_.uniform(-30.0, 5.0) * M_PI / 180.0;
+    roll = rng_.uniform(-5.0, 5.0) * M_PI / 180.0;
+  }
   scene_.camera.cam_from_world = cam_from_world_from_pitch_roll(pitch, roll);
   scene_.has_rotation = true;
   floor_ = -height;
@@ -57,6 +64,11 @@ void RoomBuilder::make_room() {
 }
 
 Vec3 RoomBuilder::sample_size(const std::string& label) {
+  if (options_.world == SynthWorld::kShifted) {
+    // The generator's own table; a label it lacks falls back to the category table
+    // (SynthWorld.ShiftedWorldHasItsOwnSizeForEveryCategoryItPlaces keeps that from happening).
+    if (const ShiftedSize* row = shifted_size(label)) return draw_shifted_size(*row, rng_);
+  }
   const Category& c = cats_[cats_.find(label)];
   Vec3 s;
   for (int k = 0; k < 3; ++k)

@@ -37,7 +37,8 @@ class RoomBuilder {
   double floor_z() const { return floor_; }
 
   // --- placement helpers (room.cc) ---
-  // A size drawn from the category's prior (clipped to 2 std and 40 % of the mean).
+  // A size drawn from the category's prior (clipped to 2 std and 40 % of the mean), or in
+  // the shifted world from the generator's own table (world.h).
   Vec3 sample_size(const std::string& label);
   // Adds an object and its support relation; returns its index in scene().objects.
   int add_object(const std::string& label, const YawBox& box, std::string parent);
