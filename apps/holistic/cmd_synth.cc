@@ -103,8 +103,8 @@ Runner register_synth(CLI::App& app) {
       "objects are missed more often, some boxes are false), keypoints (h36m17) and action\n"
       "probabilities; no camera rotation, layout or 3D. init.json adds a rough 3D state (the\n"
       "truth perturbed) to start `holistic infer` from. gt.json is the truth with relations.\n"
-      "--world shifted makes scenes the model's priors did not make (no inverse crime); its\n"
-      "gt.json files say \"world\": \"shifted\" in meta.\n"
+      "--world shifted makes scenes the model's priors did not make (no inverse crime); their\n"
+      "obs.json, init.json and gt.json say \"world\": \"shifted\" in meta.\n"
       "Example: holistic synth --out bench-scenes --count 200 --seed 1 [--world shifted]");
   return [a]() { return run_synth(*a); };
 }
