@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Position-independent code, so that the layers link into the image module (a shared
+# object, apps/holistic/image_module.h) as well as into the executables; without
+# semantic interposition the compiler inlines and calls directly as it would for -fPIE.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 option(HOLISTIC_BUILD_TESTS "Build GoogleTest suites" ON)
 option(HOLISTIC_BUILD_BENCH "Build Google Benchmark binaries" ON)
@@ -22,7 +27,7 @@ include(cmake/Layer.cmake)
 
 # One library per layer; a layer links only the layers below it.
 foreach(layer src/geometry src/scene src/energy src/inference src/init src/learn
-              src/eval src/render src/synth apps/holistic)
+              src/eval src/render src/synth src/batch apps/holistic)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -46,3 +46,10 @@ if(TARGET holistic)
   add_dependencies(apps_test holistic)
   gtest_discover_tests(apps_test DISCOVERY_TIMEOUT 60)
 endif()
+
+# The batch runner: its planning as a library, the command as a process.
+if(TARGET holistic AND TARGET holistic_batch)
+  holistic_test(batch)
+  target_compile_definitions(batch_test PRIVATE HOLISTIC_BIN="$<TARGET_FILE:holistic>")
+  add_dependencies(batch_test holistic)
+endif()

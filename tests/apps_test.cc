@@ -22,8 +22,8 @@ struct Result {
   std::string out;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(HOLISTIC_BIN) + " " + args + " 2>&1";
+Result run_in(const std::string& prefix, const std::string& args) {
+  const std::string cmd = prefix + std::string(HOLISTIC_BIN) + " " + args + " 2>&1";
   Result r{0, ""};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -33,6 +33,10 @@ Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Result run(const std::string& args) { return run_in("", args); }
+
+Result run_with_env(const std::string& env, const std::string& args) { return run_in("env " + env + " ", args); }
 
 std::string demo() { return (holistic::testing::source_dir() / "examples/demo/scene.json").string(); }
 
@@ -125,6 +129,59 @@ TEST(Cli, InferIsDeterministicAndItsOutputValidates) {
   const std::string doc = slurp(a);
   for (const char* key : {"\"box3d\"", "\"joints3d\"", "\"cam_from_world\"", "\"support\"", "\"hoi\"", "\"energy\""})
     EXPECT_NE(doc.find(key), std::string::npos) << key;
+  fs::remove_all(dir);
+}
+
+// The image stack (OpenCV and what it pulls in) is loaded only by what draws or reads
+// pictures (issue 11): the dynamic loader's own log says which libraries a run opened.
+TEST(Cli, ImageLibrariesLoadOnlyWhereUsed) {
+  const fs::path dir = temp_dir();
+  const std::string out = (dir / "out.json").string();
+  for (const std::string& args : {std::string("--version"), "validate " + demo(), "infer " + demo() + " -o " + out + " -q"}) {
+    const Result r = run_with_env("LD_DEBUG=libs", args);
+    ASSERT_EQ(r.code, 0) << args << "\n" << r.out.substr(0, 2000);
+    EXPECT_EQ(r.out.find("opencv"), std::string::npos) << args;
+    EXPECT_EQ(r.out.find("holistic-images"), std::string::npos) << args;
+  }
+  const Result drawn = run_with_env("LD_DEBUG=libs", "render " + out + " --out " + (dir / "pics").string() + " -q");
+  ASSERT_EQ(drawn.code, 0) << drawn.out.substr(0, 2000);
+  EXPECT_NE(drawn.out.find("holistic-images.so"), std::string::npos);
+  EXPECT_NE(drawn.out.find("libopencv_imgcodecs"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "pics/overlay.png"));
+  EXPECT_TRUE(fs::exists(dir / "pics/scene.glb"));
+  // A missing module is an internal failure that says where it looked.
+  const Result missing = run_with_env("HOLISTIC_IMAGES_MODULE=" + (dir / "none.so").string(),
+                                      "render " + out + " --out " + (dir / "pics2").string());
+  EXPECT_EQ(missing.code, 1) << missing.out;
+  EXPECT_NE(missing.out.find("none.so"), std::string::npos) << missing.out;
+  fs::remove_all(dir);
+}
+
+// Image sizes of formats other than JPEG and PNG come through the image module.
+TEST(Cli, ImportReadsABmpSizeThroughTheImageModule) {
+  const fs::path dir = temp_dir();
+  const int w = 7, h = 5, row = (3 * w + 3) / 4 * 4;
+  std::string bmp(54 + row * h, '\0');
+  auto put32 = [&](int at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) bmp[at + k] = static_cast<char>((v >> (8 * k)) & 0xFF);
+  };
+  bmp[0] = 'B', bmp[1] = 'M';
+  put32(2, static_cast<std::uint32_t>(bmp.size()));
+  put32(10, 54);
+  put32(14, 40);
+  put32(18, w);
+  put32(22, h);
+  bmp[26] = 1;   // planes
+  bmp[28] = 24;  // bits per pixel
+  std::ofstream(dir / "img.bmp", std::ios::binary) << bmp;
+  std::ofstream(dir / "det.json") << R"([{"bbox": [1, 1, 4, 3], "class": "chair"}])";
+  const fs::path obs = dir / "obs.json";
+  const Result r = run("import --detections " + (dir / "det.json").string() + " --image " + (dir / "img.bmp").string() +
+                       " -o " + obs.string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(obs));
+  EXPECT_EQ(doc["image"]["width"], w);
+  EXPECT_EQ(doc["image"]["height"], h);
   fs::remove_all(dir);
 }
 

@@ -5,22 +5,16 @@
 #include <sstream>
 
 #include "commands.h"
-#include "inference/convert.h"
-#include "inference/infer.h"
+#include "pipeline.h"
 #include "scene/io.h"
-
-#ifndef HOLISTIC_VERSION
-#define HOLISTIC_VERSION "0.0.0"
-#endif
 
 namespace holistic::cli {
 namespace {
 
 struct InferArgs {
-  std::string input, output, trace, config;
-  std::uint64_t seed = 1;
-  bool seed_given = false;
-  bool no_hoi = false, no_physics = false, quiet = false;
+  std::string input, output, trace;
+  PipelineFlags flags;
+  bool quiet = false;
 };
 
 void print_summary(const InferResult& r, std::ostream& out) {
@@ -58,47 +52,20 @@ void print_summary(const InferResult& r, std::ostream& out) {
 }
 
 int run_infer(const InferArgs& a) {
-  Scene scene;
+  InferOptions options;
+  std::string why;
+  if (!make_infer_options(a.flags, false, &options, &why)) {
+    std::cerr << "holistic infer: " << why << "\n";
+    return kExitBadInput;
+  }
+  options.record_trace = !a.trace.empty();
+  InferResult result;
   try {
-    scene = read_scene_file(a.input);
+    result = infer_file(a.input, options);
   } catch (const InputError& e) {
     std::cerr << "holistic infer: " << e.what() << "\n";
     return kExitBadInput;
   }
-  InferOptions options;
-  if (!a.config.empty()) {
-    std::ifstream in(a.config);
-    if (!in) {
-      std::cerr << "holistic infer: " << a.config << ": cannot open the config file\n";
-      return kExitBadInput;
-    }
-    try {
-      options.update_from_json(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::parse_error& e) {
-      std::cerr << "holistic infer: " << a.config << ": not JSON: " << e.what() << "\n";
-      return kExitBadInput;
-    } catch (const std::runtime_error& e) {
-      std::cerr << "holistic infer: " << a.config << ": " << e.what() << "\n";
-      return kExitBadInput;
-    }
-  }
-  if (a.seed_given) options.seed = a.seed;
-  if (a.no_hoi) options.use_hoi = false;
-  if (a.no_physics) options.use_physics = false;
-  options.record_trace = !a.trace.empty();
-  std::string why;
-  if (!options.validate(&why)) {
-    std::cerr << "holistic infer: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
-    return kExitBadInput;
-  }
-  InferResult result;
-  try {
-    result = infer(scene, options);
-  } catch (const SceneNotReady& e) {
-    std::cerr << "holistic infer: " << a.input << ": " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
   try {
     if (!a.trace.empty()) write_text_atomic(a.trace, trace_csv(result.report.trace));
     write_scene_file(a.output, result.scene);
@@ -125,12 +92,12 @@ Runner register_infer(CLI::App& app) {
   app.add_option("input", a->input, "Scene document with 2D observations and a rough 3D state")
       ->required();
   app.add_option("-o,--output", a->output, "Where to write the optimised scene document")->required();
-  app.add_option("--seed", a->seed, "Random seed (default 1); same input and seed, same output")
-      ->each([a](const std::string&) { a->seed_given = true; });
-  app.add_flag("--no-hoi", a->no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
-  app.add_flag("--no-physics", a->no_physics, "Ablation: no support or collision energy");
+  app.add_option("--seed", a->flags.seed, "Random seed (default 1); same input and seed, same output")
+      ->each([a](const std::string&) { a->flags.seed_given = true; });
+  app.add_flag("--no-hoi", a->flags.no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
+  app.add_flag("--no-physics", a->flags.no_physics, "Ablation: no support or collision energy");
   app.add_option("--trace", a->trace, "Write the annealing trace (energy per accepted proposal) as CSV");
-  app.add_option("--config", a->config,
+  app.add_option("--config", a->flags.config,
                  "JSON file of inference options (schedule, steps, weights); see docs/inference.md");
   app.add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   app.footer(

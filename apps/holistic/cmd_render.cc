@@ -2,30 +2,25 @@
 #include <iostream>
 
 #include "commands.h"
-#include "render/render.h"
-#include "scene/io.h"
+#include "image_module.h"
 
 namespace holistic::cli {
 namespace {
 
 struct RenderArgs {
-  render::RenderRequest request;
+  RenderCall request;
   bool no_ply = false, quiet = false;
 };
 
+// The drawing runs in the image module (image_module.h), loaded only here.
 int run_render(RenderArgs a) {
   a.request.ply = !a.no_ply;
   const auto start = std::chrono::steady_clock::now();
-  render::RenderReport report;
-  try {
-    report = render::render_to_folder(a.request);
-  } catch (const InputError& e) {
-    std::cerr << "holistic render: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::runtime_error& e) {
-    // Writing failed (the folder or a file cannot be written): the user's path, exit 2.
-    std::cerr << "holistic render: " << e.what() << "\n";
-    return kExitBadInput;
+  const RenderOutcome report = render_via_module(a.request);
+  if (report.code != 0) {
+    // 2: bad input or a file that cannot be written (the user's path); 1: no module.
+    std::cerr << "holistic render: " << report.error << "\n";
+    return report.code == 2 ? kExitBadInput : kExitInternal;
   }
   for (const std::string& w : report.warnings) std::cerr << "holistic render: warning: " << w << "\n";
   if (!a.quiet) {
@@ -45,13 +40,13 @@ HOLISTIC_COMMAND("render", "Draw a scene: overlay and top-down pictures, glTF/PL
 
 Runner register_render(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
-  app.add_option("scene", a->request.scene_path, "Scene document to draw (the output of infer, or any stage)")
+  app.add_option("scene", a->request.scene, "Scene document to draw (the output of infer, or any stage)")
       ->required();
   app.add_option("-o,--out", a->request.out_dir, "Folder to write the pictures and files into (created if missing)")
       ->required();
-  app.add_option("--compare", a->request.truth_path,
+  app.add_option("--compare", a->request.truth,
                  "Ground-truth scene document, drawn over the estimate in every view (dashed, green)");
-  app.add_option("--trace", a->request.trace_path,
+  app.add_option("--trace", a->request.trace,
                  "Annealing trace CSV of `holistic infer --trace`, plotted as trace.png "
                  "(default: the path in the document's meta.trace, if any)");
   app.add_flag("--no-ply", a->no_ply, "Do not write scene.ply");

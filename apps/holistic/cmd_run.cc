@@ -5,70 +5,37 @@
 
 #include "commands.h"
 #include "import_cli.h"
-#include "init/scene_init.h"
+#include "pipeline.h"
 #include "scene/io.h"
-
-#ifndef HOLISTIC_VERSION
-#define HOLISTIC_VERSION "0.0.0"
-#endif
 
 namespace holistic::cli {
 namespace {
 
 struct RunArgs {
-  std::string input, output, config, init_output;
+  std::string input, output, init_output;
   std::shared_ptr<ImportArgs> import = std::make_shared<ImportArgs>();
-  std::uint64_t seed = 1;
-  bool seed_given = false;
-  bool no_hoi = false, no_physics = false, quiet = false;
+  PipelineFlags flags;
+  bool quiet = false;
 };
 
-bool read_config(const std::string& path, InferOptions* o, std::string* why) {
-  std::ifstream in(path);
-  if (!in) {
-    *why = path + ": cannot open the config file";
-    return false;
-  }
-  try {
-    o->update_from_json(nlohmann::json::parse(in));
-  } catch (const nlohmann::json::parse_error& e) {
-    *why = path + ": not JSON: " + e.what();
-    return false;
-  } catch (const std::runtime_error& e) {
-    *why = path + ": " + e.what();
-    return false;
-  }
-  return true;
-}
-
 int run_run(const RunArgs& a) {
-  Scene obs;
+  SceneInitOptions init_options;
+  init_options.seed = a.flags.seed;
+  InferOptions infer_options;
+  std::string why;
+  if (!make_infer_options(a.flags, true, &infer_options, &why) || !init_options.validate(&why)) {
+    std::cerr << "holistic run: " << why << "\n";
+    return kExitBadInput;
+  }
   ImportReport imported;
+  RunResult result;
   try {
-    obs = load_observations(a.input, a.import.get(), a.output, &imported);
+    result = run_file(a.input, a.output, a.import.get(), init_options, infer_options, &imported);
   } catch (const InputError& e) {
     std::cerr << "holistic run: " << e.what() << "\n";
     return kExitBadInput;
   }
   for (const std::string& w : imported.warnings) std::cerr << "warning: " << w << "\n";
-  SceneInitOptions init_options;
-  init_options.seed = a.seed;
-  InferOptions infer_options;
-  std::string why;
-  if (!a.config.empty() && !read_config(a.config, &infer_options, &why)) {
-    std::cerr << "holistic run: " << why << "\n";
-    return kExitBadInput;
-  }
-  if (a.seed_given || a.config.empty()) infer_options.seed = a.seed;
-  if (a.no_hoi) infer_options.use_hoi = false;
-  if (a.no_physics) infer_options.use_physics = false;
-  if (!infer_options.validate(&why) || !init_options.validate(&why)) {
-    std::cerr << "holistic run: " << (a.config.empty() ? "options" : a.config) << ": " << why << "\n";
-    return kExitBadInput;
-  }
-  RunResult result = init_and_infer(obs, init_options, infer_options);
-  result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
-  result.initial.meta["tool"] = "holistic " HOLISTIC_VERSION;
   try {
     if (!a.init_output.empty()) write_scene_file(a.init_output, result.initial);
     write_scene_file(a.output, result.scene);
@@ -82,7 +49,7 @@ int run_run(const RunArgs& a) {
     char line[160];
     std::snprintf(line, sizeof line, "inference: energy %.4f -> %.4f (%lld proposals, seed %llu)\n",
                   result.infer.total_before, result.infer.total_after,
-                  static_cast<long long>(result.infer.proposals), static_cast<unsigned long long>(a.seed));
+                  static_cast<long long>(result.infer.proposals), static_cast<unsigned long long>(a.flags.seed));
     std::cout << line;
     std::cout << "wrote " << a.output << (a.init_output.empty() ? "" : " and " + a.init_output) << "\n";
   }
@@ -102,13 +69,13 @@ Runner register_run(CLI::App& app) {
                  "label file")
       ->required();
   app.add_option("-o,--output", a->output, "Where to write the parse graph (scene document)")->required();
-  app.add_option("--seed", a->seed, "Random seed (default 1); same input and seed, same output")
-      ->each([a](const std::string&) { a->seed_given = true; });
-  app.add_option("--config", a->config,
+  app.add_option("--seed", a->flags.seed, "Random seed (default 1); same input and seed, same output")
+      ->each([a](const std::string&) { a->flags.seed_given = true; });
+  app.add_option("--config", a->flags.config,
                  "JSON file of inference options, as for `holistic infer` (docs/inference.md)");
   app.add_option("--init-output", a->init_output, "Also write the scene as init left it");
-  app.add_flag("--no-hoi", a->no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
-  app.add_flag("--no-physics", a->no_physics, "Ablation: no support or collision energy");
+  app.add_flag("--no-hoi", a->flags.no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
+  app.add_flag("--no-physics", a->flags.no_physics, "Ablation: no support or collision energy");
   add_import_options(app, a->import);
   app.add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   app.footer(

@@ -12,10 +12,6 @@
 #include "scene/categories.h"
 #include "scene/io_internal.h"
 
-#if defined(HOLISTIC_HAVE_OPENCV)
-#include <opencv2/imgcodecs.hpp>
-#endif
-
 namespace holistic {
 
 namespace fs = std::filesystem;
@@ -112,6 +108,12 @@ bool jpeg_size(std::istream& in, int* w, int* h) {
 
 }  // namespace
 
+namespace {
+ImageSizeReader image_size_fallback = nullptr;
+}  // namespace
+
+void set_image_size_fallback(ImageSizeReader reader) { image_size_fallback = reader; }
+
 bool read_image_size(const std::string& path, int* w, int* h, std::string* error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -128,14 +130,7 @@ bool read_image_size(const std::string& path, int* w, int* h, std::string* error
     *h = static_cast<int>(be32(b + 20));
     if (*w > 0 && *h > 0) return true;
   }
-#if defined(HOLISTIC_HAVE_OPENCV)
-  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (!img.empty()) {
-    *w = img.cols;
-    *h = img.rows;
-    return true;
-  }
-#endif
+  if (image_size_fallback && image_size_fallback(path, w, h)) return true;
   if (error) *error = "cannot read the image size (JPEG and PNG headers are understood)";
   return false;
 }

@@ -14,7 +14,7 @@
 //
 // Sources merge into one scene: K from cam_K.txt, a K file or the SUN RGB-D calib, else
 // the default below (with a warning); the image size from the image file (JPEG and PNG
-// headers; other formats through OpenCV when it is built in), the COCO image record or
+// headers; other formats through set_image_size_fallback), the COCO image record or
 // width/height. Category names map onto the category table (NYU-37, SUN RGB-D and COCO
 // names are aliases there); unknown names keep their own label with the generic prior
 // and a warning. Ids are o1, o2, ... and h1, h2, ... in reading order. Problems throw
@@ -75,9 +75,13 @@ enum class InputKind { kScene, kTotal3dFolder, kTotal3dDetections, kOpenpose, kC
 InputKind detect_input_kind(const std::string& path);
 const char* input_kind_name(InputKind kind);
 
-// Image size from a JPEG or PNG header (or OpenCV for other formats, when built with it);
-// false with a reason when it cannot be read.
+// Image size from a JPEG or PNG header (other formats through the fallback below, when
+// one is set); false with a reason when it cannot be read.
 bool read_image_size(const std::string& path, int* width, int* height, std::string* error);
+// Reads the size of the other formats. The library links no image codec (so a tool that
+// never reads pictures loads none); the holistic tool sets its image module here.
+using ImageSizeReader = bool (*)(const std::string& path, int* width, int* height);
+void set_image_size_fallback(ImageSizeReader reader);
 
 // A 3x3 matrix written as 9 numbers (rows, whitespace or commas); throws InputError.
 Mat3 read_matrix_text(const std::string& path);

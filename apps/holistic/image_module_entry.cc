@@ -1,0 +1,71 @@
+// The module side of image_module.h: built into holistic-images.so with the render layer
+// and OpenCV; the `holistic` binary itself links neither.
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "image_module.h"
+#include "render/render.h"
+#include "scene/io.h"
+
+namespace {
+
+char* copy_text(const std::string& s) {
+  char* p = static_cast<char*>(std::malloc(s.size() + 1));
+  if (p) std::memcpy(p, s.c_str(), s.size() + 1);
+  return p;
+}
+
+int fail(int code, const std::string& message, char** out) {
+  *out = copy_text(nlohmann::json{{"error", message}}.dump());
+  return code;
+}
+
+int render_to_folder(const char* request_json, char** out) {
+  *out = nullptr;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(request_json);
+    holistic::render::RenderRequest r;
+    r.scene_path = j.at("scene").get<std::string>();
+    r.out_dir = j.at("out_dir").get<std::string>();
+    r.truth_path = j.value("truth", std::string());
+    r.trace_path = j.value("trace", std::string());
+    r.ply = j.value("ply", true);
+    const holistic::render::RenderReport report = holistic::render::render_to_folder(r);
+    *out = copy_text(nlohmann::json{{"written", report.written}, {"warnings", report.warnings}}.dump());
+    return 0;
+  } catch (const holistic::InputError& e) {
+    return fail(2, e.what(), out);
+  } catch (const std::runtime_error& e) {
+    // Writing failed (the folder or a file cannot be written): the user's path.
+    return fail(2, e.what(), out);
+  } catch (const std::exception& e) {
+    return fail(1, e.what(), out);
+  }
+}
+
+int image_size(const char* path, int* width, int* height) {
+  try {
+    const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (img.empty()) return 0;
+    *width = img.cols;
+    *height = img.rows;
+    return 1;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+void free_text(char* text) { std::free(text); }
+
+const HolisticImagesApi kApi{kHolisticImagesAbi, &render_to_folder, &image_size, &free_text};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const HolisticImagesApi* holistic_images_api(void) {
+  return &kApi;
+}
