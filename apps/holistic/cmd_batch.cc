@@ -84,20 +84,26 @@ int run_batch_command(const BatchArgs& a) {
         ImportReport imported;
         const RunResult result = run_file(in.path, output, &import, init_options, infer_options, &imported);
         r.warnings = imported.warnings;
-        write_scene_file(output, result.scene);
+        r.document = scene_to_text(result.scene);
       } else {
         if (in.total3d) throw InputError(in.path, "", "a Total3D folder holds no 3D state to infer from; use --route run");
-        write_scene_file(output, infer_file(in.path, infer_options).scene);
+        r.document = scene_to_text(infer_file(in.path, infer_options).scene);
       }
     } catch (const InputError& e) {
       r.message = e.what();
       return r;
-    } catch (const std::runtime_error& e) {  // the output cannot be written
-      r.message = e.what();
+    } catch (const std::invalid_argument& e) {  // a non-finite number to write
+      r.message = in.path + ": " + e.what();
       return r;
     }
     if (!options.render) {
-      r.ok = true;
+      r.ok = true;  // run_batch writes r.document
+      return r;
+    }
+    try {
+      write_text_atomic(output, r.document);
+    } catch (const std::runtime_error& e) {
+      r.message = e.what();
       return r;
     }
     BatchJobResult pics = render_pictures(output, pictures);

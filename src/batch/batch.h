@@ -63,13 +63,16 @@ struct BatchOptions {
 std::string batch_output_path(const BatchOptions& options, const std::string& name);
 std::string batch_picture_dir(const BatchOptions& options, const std::string& name);
 
-// The job's outcome for one input. The job writes the outputs itself, atomically
-// (the document first, then the pictures folder renamed into place).
+// The job's outcome for one input. Either the job has written its outputs itself,
+// atomically (with pictures: the document, then the pictures folder renamed into
+// place), or it returns the document's text in `document` and run_batch writes it
+// (atomically, on writer threads, so that the workers compute while a file is synced).
 struct BatchJobResult {
   bool ok = false;
   bool internal = false;              // failed by a defect rather than bad input
   std::string message;                // why it failed
   std::vector<std::string> warnings;
+  std::string document;               // when not empty: to be written to output_path
 };
 using BatchJob = std::function<BatchJobResult(const BatchInput& input, const std::string& output_path,
                                               const std::string& picture_dir)>;

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -94,13 +96,47 @@ BatchReport run_batch(const BatchPlan& plan, const BatchOptions& options, const 
   report.entries.resize(total);
   for (int i = 0; i < total; ++i) report.entries[i].input = plan.inputs[i];
 
-  std::atomic<int> next{0};
-  std::mutex mutex;  // progress calls, the finished count
+  std::mutex mutex;  // the finished count, progress calls, the write queue
   int finished = 0, written = 0;
+  // Under `mutex`: an input is finished once its outputs are on disk.
+  auto finish = [&](BatchEntry& e) {
+    ++finished;
+    if (e.status == BatchStatus::kDone && ++written == options.abort_after) std::_Exit(137);
+    if (progress) progress(finished, total, e);
+  };
+
+  // Writers: fsync takes milliseconds, so documents are synced off the workers.
+  std::condition_variable queue_changed;
+  std::deque<std::pair<int, std::string>> queue;  // entry index, document text
+  bool workers_done = false;
+  const std::size_t max_queued = 4 * static_cast<std::size_t>(options.threads);
+  auto writer = [&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      queue_changed.wait(lock, [&] { return !queue.empty() || workers_done; });
+      if (queue.empty()) return;
+      auto [i, text] = std::move(queue.front());
+      queue.pop_front();
+      queue_changed.notify_all();
+      BatchEntry& e = report.entries[i];
+      lock.unlock();
+      try {
+        write_text_atomic(batch_output_path(options, e.input.name), text);
+      } catch (const std::runtime_error& x) {
+        e.status = BatchStatus::kFailed;
+        e.message = x.what();
+      }
+      lock.lock();
+      finish(e);
+    }
+  };
+
+  std::atomic<int> next{0};
   auto worker = [&] {
     for (int i = next.fetch_add(1); i < total; i = next.fetch_add(1)) {
       BatchEntry& e = report.entries[i];
       const std::string name = e.input.name;
+      std::string document;
       if (!options.force && finished_before(options, name)) {
         e.status = BatchStatus::kSkipped;
       } else {
@@ -117,22 +153,34 @@ BatchReport run_batch(const BatchPlan& plan, const BatchOptions& options, const 
         e.status = r.ok ? BatchStatus::kDone : BatchStatus::kFailed;
         e.message = r.message;
         e.warnings = std::move(r.warnings);
+        if (r.ok) document = std::move(r.document);
         if (r.internal) {
           std::lock_guard<std::mutex> lock(mutex);
           report.internal_failure = true;
         }
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++finished;
-      if (e.status == BatchStatus::kDone && ++written == options.abort_after) std::_Exit(137);
-      if (progress) progress(finished, total, e);
+      std::unique_lock<std::mutex> lock(mutex);
+      if (document.empty()) {
+        finish(e);
+        continue;
+      }
+      queue_changed.wait(lock, [&] { return queue.size() < max_queued; });
+      queue.emplace_back(i, std::move(document));
+      queue_changed.notify_all();
     }
   };
   const int n = std::max(1, std::min(options.threads, total));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  std::vector<std::thread> writers, workers;
+  for (int t = 0; t < n; ++t) writers.emplace_back(writer);
+  for (int t = 1; t < n; ++t) workers.emplace_back(worker);
   worker();
-  for (std::thread& t : pool) t.join();
+  for (std::thread& t : workers) t.join();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    workers_done = true;
+  }
+  queue_changed.notify_all();
+  for (std::thread& t : writers) t.join();
 
   report.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   for (const BatchEntry& e : report.entries) {
