@@ -3,7 +3,8 @@
 // start-up alone, /bin/true the machine's floor for a process; `infer` runs the default
 // schedule on the bundled example and on rooms of 1, 4 and 17 objects with one person
 // (built with the synth library, written once to a temporary folder). Each figure is
-// the median of 15 processes.
+// the median of 15 processes. HOLISTIC_BENCH_BIN=/path/to/holistic times another build
+// (e.g. an older one, for a before/after ratio in one run).
 #include <benchmark/benchmark.h>
 
 #include <fcntl.h>
@@ -11,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -83,13 +85,18 @@ void time_process(benchmark::State& st, const std::vector<std::string>& args) {
   }
 }
 
+const char* holistic_bin() {
+  const char* env = std::getenv("HOLISTIC_BENCH_BIN");
+  return env && *env ? env : HOLISTIC_BIN;
+}
+
 void BM_True(benchmark::State& st) { time_process(st, {"/bin/true"}); }
-void BM_Version(benchmark::State& st) { time_process(st, {HOLISTIC_BIN, "--version"}); }
+void BM_Version(benchmark::State& st) { time_process(st, {holistic_bin(), "--version"}); }
 void BM_Validate(benchmark::State& st) {
-  time_process(st, {HOLISTIC_BIN, "validate", HOLISTIC_SOURCE_DIR "/examples/demo/scene.json"});
+  time_process(st, {holistic_bin(), "validate", HOLISTIC_SOURCE_DIR "/examples/demo/scene.json"});
 }
 void BM_InferDemo(benchmark::State& st) {
-  time_process(st, {HOLISTIC_BIN, "infer", HOLISTIC_SOURCE_DIR "/examples/demo/scene.json", "-o",
+  time_process(st, {holistic_bin(), "infer", HOLISTIC_SOURCE_DIR "/examples/demo/scene.json", "-o",
                     (work_dir() / "demo_out.json").string(), "-q"});
 }
 void BM_InferScene(benchmark::State& st) {
@@ -101,7 +108,7 @@ void BM_InferScene(benchmark::State& st) {
     st.SkipWithError(e.what());
     return;
   }
-  time_process(st, {HOLISTIC_BIN, "infer", in, "-o", (work_dir() / "out.json").string(), "-q"});
+  time_process(st, {holistic_bin(), "infer", in, "-o", (work_dir() / "out.json").string(), "-q"});
   st.SetLabel(std::to_string(objects) + " objects, 1 person");
 }
 
