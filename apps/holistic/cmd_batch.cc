@@ -20,7 +20,7 @@ struct BatchArgs {
   std::vector<std::string> inputs;
   BatchOptions options;
   PipelineFlags flags;
-  std::shared_ptr<ImportArgs> import = std::make_shared<ImportArgs>();
+  ImportArgs import;  // the run route reads each input as `holistic run INPUT` does
   bool quiet = false;
 };
 
@@ -64,10 +64,6 @@ int run_batch_command(const BatchArgs& a) {
     std::cerr << "holistic batch: " << why << "\n";
     return kExitBadInput;
   }
-  if (!as_run && any_import_source(a.import->options)) {
-    std::cerr << "holistic batch: import options (--K, --image, ...) go with --route run\n";
-    return kExitBadInput;
-  }
   BatchPlan plan;
   try {
     plan = plan_batch(a.inputs);
@@ -80,7 +76,7 @@ int run_batch_command(const BatchArgs& a) {
     BatchJobResult r;
     try {
       if (as_run) {
-        ImportArgs import = *a.import;  // load_observations fills it per input
+        ImportArgs import = a.import;  // load_observations fills it per input
         ImportReport imported;
         const RunResult result = run_file(in.path, output, &import, init_options, infer_options, &imported);
         r.warnings = imported.warnings;
@@ -174,7 +170,6 @@ Runner register_batch(CLI::App& app) {
   app.add_option("--config", a->flags.config, "JSON file of inference options, as for `holistic infer`");
   app.add_flag("--no-hoi", a->flags.no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
   app.add_flag("--no-physics", a->flags.no_physics, "Ablation: no support or collision energy");
-  add_import_options(app, a->import);
   app.add_flag("-q,--quiet", a->quiet, "No progress and no summary table (failures still go to stderr)");
   // Test hook: ends the process abruptly, as a kill would, after N results are written.
   app.add_option("--abort-after", o.abort_after)->group("");
