@@ -185,4 +185,27 @@ TEST(Cli, ImportReadsABmpSizeThroughTheImageModule) {
   fs::remove_all(dir);
 }
 
+// `holistic train priors` from the repository's data/: --check agrees with the shipped
+// tables, -o writes the same bytes, and a missing data folder exits 2 naming it, writing
+// nothing.
+TEST(Cli, TrainPriorsCheckAndWrite) {
+  HOLISTIC_REQUIRE_SHARED();
+  const std::string tables = (holistic::testing::source_dir() / "data").string();
+  const std::string data = (holistic::testing::shared_dir() / "data").string();
+  const Result c = run("train priors --check -q --tables " + tables + " --data " + data);
+  EXPECT_EQ(c.code, 0) << c.out;
+  const fs::path dir = temp_dir();
+  const Result w = run("train priors -q --tables " + tables + " --data " + data + " -o " + dir.string());
+  ASSERT_EQ(w.code, 0) << w.out;
+  EXPECT_TRUE(slurp(dir / "categories.json") == slurp(fs::path(tables) / "categories.json"));
+  EXPECT_TRUE(slurp(dir / "hoi_priors.json") == slurp(fs::path(tables) / "hoi_priors.json"));
+  const fs::path out2 = dir / "again";
+  const Result bad = run("train priors --tables " + tables + " --data " + (dir / "nowhere").string() + " -o " +
+                         out2.string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("nowhere"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(out2));
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -194,8 +194,12 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
   const HoiPrior& prior = HoiPriors::builtin()[kSit];
   const HumanGeometry& g = S.humans[0];
   const Vec3 best = prior.best_anchor(g.joints, g.pose.yaw);
-  // sit: vertical variance 0.006 m^2. 0.06 m above the mean: m = 0.3 nats; 1 m: 83.3.
-  for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / 0.006}, {1.0, 0.5 / 0.006}}) {
+  // sit: a diagonal covariance, vertical variance v (0.00492 m^2 in the shipped table), so
+  // 0.06 m above the mean: m = 0.5 0.06^2 / v (0.37 nats); 1 m: 0.5 / v (102).
+  const double v = prior.cov_m2(2, 2);
+  ASSERT_EQ(prior.cov_m2(0, 2), 0.0);
+  ASSERT_EQ(prior.cov_m2(1, 2), 0.0);
+  for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / v}, {1.0, 0.5 / v}}) {
     S.objects[0].center = prior.center_for_anchor(best + Vec3(0, 0, offset_m), S.objects[0].size.z(),
                                                   P.objects[0].seat_height_fraction);
     for (double c : {0.0, 4.5}) {
@@ -226,12 +230,16 @@ TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   EXPECT_NEAR(sit.anchor_of(stool, 1.0).x(), 1.0, 1e-12);
   // center_for_anchor inverts anchor_of.
   EXPECT_NEAR((sit.center_for_anchor(sit.anchor_of(stool, 1.0), 0.75, 1.0) - stool.center).norm(), 0, 1e-12);
-  // A person sitting on either, pelvis 0.1 m above the seat: the same (least) energy.
+  // A person sitting on either at the prior's mean offset (in the shipped table the seat
+  // anchor 0.06 m behind and 0.14 m below the pelvis, measured on i3DB): the same (least)
+  // energy.
   for (auto [seat, f] : {std::pair{chair, 0.45 / 0.85}, {stool, 1.0}}) {
     HumanPose p;
     p.yaw = 0.7;
     const Vec3 seat_point = sit.anchor_of(seat, f);
-    p.pelvis_in_world = seat_point - Vec3(std::cos(0.7) * 0.08, std::sin(0.7) * 0.08, -0.10);
+    const Vec3& d = sit.mean_m;  // person frame
+    p.pelvis_in_world = seat_point - Vec3(std::cos(0.7) * d.x() - std::sin(0.7) * d.y(),
+                                          std::sin(0.7) * d.x() + std::cos(0.7) * d.y(), d.z());
     const HumanGeometry g = HumanGeometry::from_pose(p);
     EXPECT_NEAR(sit.energy(g.joints, p.yaw, seat_point), sit.log_normalizer, 1e-9);
   }

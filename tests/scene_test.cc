@@ -252,15 +252,25 @@ TEST(Categories, MalformedTableNamesThePath) {
   EXPECT_THROW(CategoryTable::from_json_text("{"), std::runtime_error);
 }
 
-// The committed table is what scripts/derive-support-prior makes of the shared counts.
-TEST(Categories, ShippedPriorIsUpToDate) {
-  HOLISTIC_REQUIRE_SHARED();
-  if (std::system("python3 --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3";
-  const fs::path counts = testing::shared_dir() / "data/priors/support_relation.json";
-  const std::string cmd = "python3 " +
-                          (testing::source_dir() / "scripts/derive-support-prior").string() +
-                          " --check --counts " + counts.string() + " > /dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << "re-run scripts/derive-support-prior";
+TEST(Categories, SeatHeightFraction) {
+  const CategoryTable& t = CategoryTable::builtin();
+  // A chair's box holds its backrest: one sits well below its top.
+  EXPECT_GT(t[t.find("chair")].seat_height_fraction, 0.3);
+  EXPECT_LT(t[t.find("chair")].seat_height_fraction, 0.7);
+  EXPECT_DOUBLE_EQ(t[t.find("cup")].seat_height_fraction, 1.0);  // the default
+  const auto table = [](const std::string& fraction) {
+    return R"({"categories": [{"name": "unknown", "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1],
+               "seat_height_fraction": )" + fraction + "}]}";
+  };
+  EXPECT_DOUBLE_EQ(CategoryTable::from_json_text(table("0.4"))[0].seat_height_fraction, 0.4);
+  for (const char* bad : {"0", "1.5", "\"high\""}) {
+    try {
+      CategoryTable::from_json_text(table(bad));
+      FAIL() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/categories/0/seat_height_fraction"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // ---------------------------------------------------------------- reader / writer

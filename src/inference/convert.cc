@@ -42,8 +42,9 @@ void set_category_priors(const Category& c, ObjectObservation* obs) {
   obs->container = c.container;
   obs->size_mean_m = c.size_mean_m;
   obs->size_std_m = c.size_std_m;
-  // Seat 0.45 m up in a 0.85 m chair or sofa box (the rest is the backrest).
-  obs->seat_height_fraction = (c.name == "chair" || c.name == "sofa") ? 0.45 / 0.85 : 1.0;
+  // From the table (data/categories.json, measured on i3DB's furniture for chairs, sofas
+  // and stools): below 1 where the box holds a backrest above the seat.
+  obs->seat_height_fraction = c.seat_height_fraction;
 }
 
 ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {

@@ -357,7 +357,10 @@ class ObjectPlacer {
     if (h.parent_index >= 0) extra += o_.weights.support * (1.0 - xy_overlap_ratio(f.box, *boxes_[h.parent_index]));
     const double pen = h.parent.empty() ? 0.0 : support_penalty(i, h.parent_index >= 0 ? table_[cat_[h.parent_index]].name : h.parent);
     const double cost = f.fit_cost + extra + pen + align_cost(f.box.yaw);
-    if (cost < h.cost) {
+    // A parent refined before its child may have changed height: the child's old fit then
+    // no longer rests on it, and its cost, scored on the old top, compares nothing.
+    const bool parent_moved = h.parent_index >= 0 && std::abs(h.fit.box.bottom_z() - *z) > 1e-9;
+    if (cost < h.cost || parent_moved) {
       h.fit = f;
       h.cost = cost;
       boxes_[i] = f.box;

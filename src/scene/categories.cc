@@ -128,6 +128,14 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
       }
     }
     c.aliases = get_strings(e, path, "aliases");
+    if (auto it = e.find("seat_height_fraction"); it != e.end()) {
+      const std::string p = path + "/seat_height_fraction";
+      if (!it->is_number()) fail(p, "expected a number");
+      c.seat_height_fraction = it->get<double>();
+      if (!(c.seat_height_fraction > 0.0 && c.seat_height_fraction <= 1.0)) {
+        fail(p, "must be in (0, 1]: the seat's height above the box bottom over the box height");
+      }
+    }
     // A name or alias meaning two categories would make find() depend on table order.
     std::vector<std::string> spellings = c.aliases;
     spellings.push_back(c.name);

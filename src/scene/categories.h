@@ -23,6 +23,10 @@ struct Category {
   std::vector<std::pair<std::string, double>> support_prior;
   std::vector<std::string> interactions;  // action labels this category takes part in
   std::vector<std::string> aliases;       // other datasets' names for it
+  // Height of the surface one sits on above the box's bottom, as a fraction of the box
+  // height (a chair's box holds its backrest: about 0.4-0.5); 1 = sat on its top.
+  // Optional in the table ("seat_height_fraction"), default 1.
+  double seat_height_fraction = 1.0;
 };
 
 class CategoryTable {
