@@ -254,6 +254,12 @@ TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   }
 }
 
+// The body's seat drop (support) and the sit prior's height (interaction) are one fact.
+TEST(HoiPriors, SitPriorHeightIsTheBodysSeatDrop) {
+  const HoiPrior& sit = HoiPriors::builtin()[kSit];
+  EXPECT_NEAR(-sit.mean_m.z(), kSeatDropM, 0.005);
+}
+
 TEST(HoiPriors, HandComputedGaussianEnergy) {
   HoiPrior p;
   p.key_joints = {kPelvis};

@@ -184,7 +184,11 @@ TEST(TrainPriors, SitOffsetsAndSeatHeightsFromI3dbArePlausible) {
   // What the shipped table and prior say is what was measured.
   const CategoryTable& t = CategoryTable::builtin();
   EXPECT_DOUBLE_EQ(t[t.find("chair")].seat_height_fraction, m.seat_fraction.at("chair"));
-  EXPECT_NEAR(HoiPriors::builtin()[kSit].mean_m.z(), m.mean_m.z(), 5e-4);
+  // The shipped sit height pools the measured visits with the hand-set prior, counted as
+  // SitPriorOptions::hand_visits visits (hand computation of the pooled mean).
+  const SitPriorOptions so;
+  const double pooled = (m.episodes * m.mean_m.z() + so.hand_visits * so.hand_mean_m.z()) / (m.episodes + so.hand_visits);
+  EXPECT_NEAR(HoiPriors::builtin()[kSit].mean_m.z(), pooled, 5e-4);
 }
 
 TEST(TrainPriors, EveryCategoryHasASource) {

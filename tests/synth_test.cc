@@ -247,7 +247,9 @@ TEST(Synth, DetectorMissesSmallObjectsMoreAndNoiseSettingsTakeEffect) {
   // By pixel size (what the model keys on) and by category (small objects are small).
   int tiny = 0, tiny_missed = 0, big = 0, big_missed = 0, small = 0, small_missed = 0, other = 0, other_missed = 0;
   int fps = 0;
-  for (const SynthScene& sc : scenes(60, o)) {
+  // 120 scenes: about 130 tiny boxes, so the miss rate's binomial spread (0.044) stays
+  // well inside the tolerance.
+  for (const SynthScene& sc : scenes(120, o)) {
     for (const SceneObject& t : sc.truth.objects) {
       if (!t.bbox2d) continue;
       const bool missed = sc.observations.find_object(t.id) < 0;
@@ -264,8 +266,8 @@ TEST(Synth, DetectorMissesSmallObjectsMoreAndNoiseSettingsTakeEffect) {
   EXPECT_NEAR(double(tiny_missed) / tiny, 0.45, 0.15);  // configured: 0.45 at <= 24 px
   EXPECT_NEAR(double(big_missed) / big, 0.03, 0.03);    // 0.03 at >= 120 px
   EXPECT_GT(double(small_missed) / small, 2.0 * other_missed / other);
-  EXPECT_GT(fps, 30);  // one per scene expected (Poisson)
-  EXPECT_LT(fps, 95);
+  EXPECT_GT(fps, 60);  // one per scene expected (Poisson)
+  EXPECT_LT(fps, 190);
 
   // A perfect detector and a noise-free initial state reproduce the truth.
   SynthOptions clean;
@@ -290,7 +292,7 @@ TEST(Synth, ModalBoxesBoundTheVisiblePartAndHiddenObjectsAreMissed) {
   SynthOptions modal = amodal;
   modal.detection.modal = true;
   int detected = 0, cut = 0, hidden = 0, cut_from_below = 0;
-  for (int k = 0; k < 30; ++k) {
+  for (int k = 0; k < 60; ++k) {
     const SynthScene a = generate_scene(amodal, k), m = generate_scene(modal, k);
     ASSERT_EQ(scene_to_json(a.truth).dump(), scene_to_json(m.truth).dump());  // the same scene
     for (const SceneObject& t : m.truth.objects) {
@@ -314,9 +316,9 @@ TEST(Synth, ModalBoxesBoundTheVisiblePartAndHiddenObjectsAreMissed) {
       if (box.y2 < full.y2 - 0.1 * full.height()) ++cut_from_below;
     }
   }
-  std::printf("[modal detections, 30 scenes] %d seen (%d cut by more than 10 %% of their area, %d from below), "
+  std::printf("[modal detections, 60 scenes] %d seen (%d cut by more than 10 %% of their area, %d from below), "
               "%d hidden and missed\n", detected, cut, cut_from_below, hidden);
-  ASSERT_GT(detected, 100);
+  ASSERT_GT(detected, 200);
   EXPECT_GT(cut, detected / 20);         // furniture behind furniture, things behind people
   EXPECT_GT(cut_from_below, 5);          // a table's legs behind the chairs in front of it
   EXPECT_GT(hidden, 0);                  // a phone inside a fist, a cup behind a laptop

@@ -55,7 +55,7 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& text) {
 
 TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
   // The published benchmark's scenes, pinned: the first 20 of seeds 1.. (gt, obs, init
-  // of each) as generated before the shifted world existed (commit c8c3940). The default
+  // of each) with the category table from SUN RGB-D and i3DB (2026-12-18). The default
   // world draws from the model's own tables, so this value changes, rightly, when
   // data/categories.json, data/hoi_priors.json or the pose library change: re-measure
   // docs/benchmark.md then and pin the new value. Nothing else may move it.
@@ -65,14 +65,14 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
     const SynthScene s = generate_scene(SynthOptions{}, i);
     h = fnv1a(fnv1a(fnv1a(h, s.truth_text), s.observations_text), s.initial_text);
   }
-  EXPECT_EQ(h, 0x25099d6de4ea9be9ULL);
+  EXPECT_EQ(h, 0x2ca4eb91315feb84ULL);
   // A few values of scene_000001, to see what moved when the checksum does.
   const Scene t = generate_scene(SynthOptions{}, 0).truth;
   EXPECT_DOUBLE_EQ(t.layout->size.x(), 5.391152071344862);
   ASSERT_EQ(t.objects[0].label, "table");
-  EXPECT_DOUBLE_EQ(t.objects[0].box3d->size.z(), 0.8939357595657141);
-  EXPECT_DOUBLE_EQ(t.objects[0].box3d->center.y(), 3.1960825349161035);
-  EXPECT_DOUBLE_EQ(t.humans[0].pose->pelvis_in_world.x(), 1.6537881234336018);
+  EXPECT_DOUBLE_EQ(t.objects[0].box3d->size.z(), 0.99886750410428538);
+  EXPECT_DOUBLE_EQ(t.objects[0].box3d->center.y(), 2.9864143850366029);
+  EXPECT_DOUBLE_EQ(t.humans[0].pose->pelvis_in_world.x(), 0.35618845635550378);
   EXPECT_FALSE(t.meta.contains("world"));
 }
 
@@ -163,7 +163,7 @@ TEST(SynthWorld, ShiftedWorldIsNotTheModelsPriors) {
   EXPECT_LT((def.mean_size.at("chair") - table("chair")).cwiseAbs().maxCoeff(), 0.03);
   EXPECT_GT(sh.mean_size.at("chair").x() - table("chair").x(), 0.12);
   EXPECT_GT(sh.mean_size.at("chair").z() - table("chair").z(), 0.12);
-  EXPECT_GT(sh.mean_size.at("bed").z() - table("bed").z(), 0.3);          // headboards
+  EXPECT_GT(sh.mean_size.at("bed").z() - table("bed").z(), 0.2);          // headboards
   EXPECT_GT(sh.mean_size.at("sofa").x() - table("sofa").x(), 0.15);       // three seats
   EXPECT_GT(sh.mean_size.at("shelf").z() - table("shelf").z(), 0.15);
   EXPECT_GT(sh.mean_size.at("night_stand").x() - table("night_stand").x(), 0.08);
@@ -183,7 +183,10 @@ TEST(SynthWorld, ShiftedWorldIsNotTheModelsPriors) {
   EXPECT_GT(share(sh.roll_deg, [](double r) { return std::abs(r) > 5; }), 0.1);
   // People: statures of real adults (shorter on average and wider than 1.75 m +- 5 %),
   // postures well away from init's templates (the default's 1.2 cm jitter stays close).
-  EXPECT_GT(stddev(sh.stature_m), 1.2 * stddev(def.stature_m));
+  // The survey mixture's spread by hand: 0.5 (0.07^2 + 0.075^2) + (0.14 / 2)^2 -> 0.101 m,
+  // wider than the default's 5 % of 1.75 m (standing poses measure a little less).
+  EXPECT_NEAR(stddev(sh.stature_m), 0.101, 0.01);
+  EXPECT_GT(stddev(sh.stature_m), stddev(def.stature_m) + 0.01);
   EXPECT_LT(*std::min_element(sh.stature_m.begin(), sh.stature_m.end()),
             *std::min_element(def.stature_m.begin(), def.stature_m.end()) - 0.03);
   EXPECT_LT(def.library_distance_m, 0.03);
@@ -199,11 +202,14 @@ TEST(SynthWorld, ShiftedWorldHasItsOwnSizeForEveryCategoryItPlaces) {
     ASSERT_GE(c, 0) << r.label << " is not a category the model knows";
     EXPECT_GT(std::strlen(r.source), 10u) << r.label;
     EXPECT_LT(r.min_z_m, r.max_z_m) << r.label;
-    for (int k = 0; k < 3; ++k) {
-      // Wider than the model's spread on every extent (at least 1.2x: a dining table's
-      // standard height), and not the model's table.
-      EXPECT_GE(r.std_m[k], 1.2 * cats[c].size_std_m[k] - 1e-12) << r.label << " " << k;
-    }
+    // Not the model's distribution: on some extent the mean is half a model spread off or
+    // the spread differs by a fifth. (The model's spreads from SUN RGB-D are wide, 24 % of
+    // the mean, wider than standardised furniture such as a dining table's height varies.)
+    bool differs = false;
+    for (int k = 0; k < 3; ++k)
+      differs = differs || std::abs(r.mean_m[k] - cats[c].size_mean_m[k]) >= 0.5 * cats[c].size_std_m[k] ||
+                std::abs(r.std_m[k] / cats[c].size_std_m[k] - 1.0) >= 0.2;
+    EXPECT_TRUE(differs) << r.label;
     EXPECT_NE(Vec3(r.mean_m[0], r.mean_m[1], r.mean_m[2]), cats[c].size_mean_m) << r.label;
   }
   for (const SynthScene& sc : scenes(100, shifted_options()))

@@ -15,7 +15,9 @@ constexpr int kNumBodyParts = 5;
 constexpr double kTorsoRadiusM = 0.13;   // half the chest depth, grown around spine joints
 constexpr double kLimbRadiusM = 0.07;    // thigh and shin half-thickness
 constexpr double kAnkleHeightM = 0.08;   // ankle joint above the sole
-constexpr double kSeatDropM = 0.10;      // pelvis joint above the seat surface when sitting
+// Pelvis joint above the seat surface when sitting: the sit prior's height (the i3DB
+// sitters pooled with the hand-set prior, data/hoi_priors.json); a test holds the two equal.
+constexpr double kSeatDropM = 0.12;
 
 struct HumanGeometry {
   HumanPose pose;

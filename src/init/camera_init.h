@@ -42,7 +42,7 @@ struct CameraInitOptions {
   double min_floor_probability = 0.5;
   // Robust loss: Cauchy with this scale, in units of each item's height spread, so a
   // chair standing on a table or a mislabelled box costs little.
-  double robust_scale = 2.0;
+  double robust_scale = 1.0;
   // Floors on the relative height spread (std / mean): the category table's spreads are
   // for typical objects; detections add a few pixels of their own.
   double min_object_height_rel_std = 0.12;

@@ -20,7 +20,9 @@ namespace holistic {
 
 // Height of the pelvis joint above the floor for standing poses (soles on the floor).
 constexpr double kStandingPelvisHeightM = 0.95;
-// Height of the pelvis joint above the seat surface when sitting.
+// Height of the pelvis joint above the seat surface in the sitting templates (init's lift
+// and the action detector's training poses). The energy's (kSeatDropM, 0.12 m with the
+// i3DB sitters) is a little higher; the shipped action weights were trained with this.
 constexpr double kSittingPelvisAboveSeatM = 0.10;
 // Seat height assumed when nothing else is known (chairs, sofas), metres above floor.
 constexpr double kTypicalSeatHeightM = 0.45;

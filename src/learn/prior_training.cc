@@ -56,10 +56,17 @@ std::vector<std::string> recording_dirs(const fs::path& i3db) {
 
 ojson sit_entry(const ojson& current, const SitMeasurement& m, const SitPriorOptions& o,
                 const std::vector<std::string>& recordings) {
+  // The pooled mean and spread of the measured visits and of the hand-set prior counted
+  // as o.hand_visits visits (a conjugate update: the mixture's first two moments).
   Vec3 mean, var;
+  const double n = m.episodes, k_hand = o.hand_visits;
   for (int k = 0; k < 3; ++k) {
-    mean[k] = round_to(m.mean_m[k], 3);
-    var[k] = round_to(std::pow(std::max(m.std_m[k], o.min_std_m), 2), 5);
+    const double mu = (n * m.mean_m[k] + k_hand * o.hand_mean_m[k]) / (n + k_hand);
+    const double second = (n * (std::pow(m.std_m[k], 2) + std::pow(m.mean_m[k] - mu, 2)) +
+                           k_hand * (std::pow(o.hand_std_m[k], 2) + std::pow(o.hand_mean_m[k] - mu, 2))) /
+                          (n + k_hand);
+    mean[k] = round_to(mu, 3);
+    var[k] = round_to(std::max(second, o.min_std_m * o.min_std_m), 5);
   }
   // The entry's own order, its figures replaced.
   ojson e;
@@ -88,7 +95,13 @@ ojson sit_entry(const ojson& current, const SitMeasurement& m, const SitPriorOpt
   prov["offset"] = "anchor minus pelvis in the person frame; anchor = the object box's centre at bottom + "
                    "seat_height_fraction x height; frames weighted 1 / frames of their seat visit; lateral mean 0 "
                    "and spread the rms of y (seats are left-right symmetric)";
+  prov["measured_mean_m"] = vec_json(Vec3(round_to(m.mean_m.x(), 3), round_to(m.mean_m.y(), 3), round_to(m.mean_m.z(), 3)));
   prov["measured_std_m"] = vec_json(Vec3(round_to(m.std_m.x(), 3), round_to(m.std_m.y(), 3), round_to(m.std_m.z(), 3)));
+  prov["combined_with"] = "the hand-set prior (holistic 0.1) " + fixed_text(o.hand_mean_m.x(), 2) + ", " +
+                          fixed_text(o.hand_mean_m.y(), 2) + ", " + fixed_text(o.hand_mean_m.z(), 2) + " m, spreads " +
+                          fixed_text(o.hand_std_m.x(), 3) + ", " + fixed_text(o.hand_std_m.y(), 3) + ", " +
+                          fixed_text(o.hand_std_m.z(), 3) + " m, weighted as " + fixed_text(o.hand_visits, 0) +
+                          " seat visits: mean and spread of the pooled visits";
   prov["cov"] = "diagonal (a handful of seat visits cannot fix correlations); each std at least " +
                 fixed_text(o.min_std_m, 2) + " m";
   prov["pelvis_above_seat_part_m"] = {round_to(m.pelvis_above_seat_mean_m, 3), round_to(m.pelvis_above_seat_std_m, 3)};

@@ -61,6 +61,7 @@ bool SitPriorOptions::validate(std::string* error) const {
   else if (!(low_margin_m > 0)) *error = "low_margin_m must be > 0";
   else if (!(seat_margin_m >= 0)) *error = "seat_margin_m must be >= 0";
   else if (!(min_std_m > 0)) *error = "min_std_m must be > 0";
+  else if (!(hand_visits >= 0) || !(hand_std_m.minCoeff() > 0)) *error = "the hand prior needs visits >= 0 and spreads > 0";
   else return true;
   return false;
 }
@@ -90,7 +91,11 @@ SitMeasurement measure_sitting(const std::vector<I3dbRecording>& recordings, con
       s.category = obj.label;
       s.seat_top_above_floor_m = top - r.floor.floor_z;
       s.box_height_m = obj.box_in_world.size.z();
-      s.fraction = s.seat_top_above_floor_m / s.box_height_m;
+      // The fraction is the furniture's own shape, measured from its parts' lowest point:
+      // the parts reach 0.1-0.2 m below the ankle floor the amodal box stands on (see
+      // i3db_scene.h), and a fraction of the cut box would put real seats too low.
+      const double bottom = std::min(obj.parts_bottom_above_floor_m, 0.0);
+      s.fraction = (s.seat_top_above_floor_m - bottom) / (s.box_height_m - bottom);
       m.seats.push_back(s);
       fractions[s.category].push_back(s.fraction);
     }
@@ -149,8 +154,11 @@ SitMeasurement measure_sitting(const std::vector<I3dbRecording>& recordings, con
       const I3dbObject& obj = *seat->object;
       const auto fit = m.seat_fraction.find(obj.label);
       const double fraction = fit == m.seat_fraction.end() ? 1.0 : fit->second;
+      // The anchor on the furniture's own box (from its parts' lowest point, as the
+      // fraction is): where the category's seat is for furniture standing on its floor.
       const YawBox& box = obj.box_in_world;
-      const Vec3 anchor(box.center.x(), box.center.y(), box.bottom_z() + fraction * box.size.z());
+      const double bottom = box.bottom_z() + std::min(obj.parts_bottom_above_floor_m, 0.0);
+      const Vec3 anchor(box.center.x(), box.center.y(), bottom + fraction * (box.top_z() - bottom));
       const HumanPose pose = HumanPose::from_joints(c.joints);
       I3dbSitFrame s;
       s.recording = r.name;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "energy/hoi_prior.h"
+#include "energy/human_volume.h"
 #include "inference/rng.h"
 #include "scene/categories.h"
 #include "init/pose_library.h"
@@ -55,10 +56,12 @@ Camera make_camera(double focal, int w, int h, double pitch) {
 }
 
 // The pelvis of a person sitting on `seat` facing along the seat's +x, from the sit prior.
-Vec3 pelvis_on(const YawBox& seat) {
+Vec3 pelvis_on(const YawBox& seat, const std::string& label) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];
+  const CategoryTable& cats = CategoryTable::builtin();
   Vec3 pelvis = seat.center - rotate_z(sit.mean_m, seat.yaw);
-  pelvis.z() = seat.bottom_z() + 0.45 + kSittingPelvisAboveSeatM;  // seat top at 0.45 m
+  pelvis.z() = seat.bottom_z() + cats[cats.find(label)].seat_height_fraction * seat.size.z() +
+               kSeatDropM;
   return pelvis;
 }
 
@@ -75,7 +78,7 @@ Scene make_office_scene(const OfficeSceneOptions& opt) {
   const double yaw = 0.35;  // the sitter faces mostly along +x: a side view
   SceneObject chair = make_object("chair1", "chair", Vec3(-0.55, 2.9, 0), yaw);
   rest_on(&chair, floor);
-  SceneHuman sitter = make_human("h1", true, kUseLaptop, pelvis_on(*chair.box3d), yaw,
+  SceneHuman sitter = make_human("h1", true, kUseLaptop, pelvis_on(*chair.box3d, chair.label), yaw,
                                  {{"sit", 0.95}, {"sit_at", 0.8}, {"use_laptop", 0.9}});
   const Joints3 j = sitter.pose->joints_in_world();
   SceneObject desk = make_object("desk1", "desk",
@@ -164,7 +167,7 @@ Scene make_random_scene(int num_objects, int num_humans, std::uint64_t seed) {
       const int c = free_chairs.back();
       free_chairs.pop_back();
       const YawBox& seat = *s.objects[c].box3d;
-      s.humans.push_back(make_human(hid, true, kRead, pelvis_on(seat), seat.yaw, {{"sit", 0.9}}));
+      s.humans.push_back(make_human(hid, true, kRead, pelvis_on(seat, s.objects[c].label), seat.yaw, {{"sit", 0.9}}));
       s.support.push_back({hid, s.objects[c].id});
       s.hoi.push_back({hid, "sit", s.objects[c].id});
     } else {

@@ -99,14 +99,12 @@ Joints3 local_pose(const Activity& act, Rng& rng) {
   return j;
 }
 
-// Height of the surface one sits on, above the seat's bottom: a chair's or sofa's box
-// includes its backrest, so the seat is about half its height; a stool, bench or bed
-// is sat on at its top.
+// Height of the surface one sits on, above the seat's bottom: the category table's seat
+// fraction (a chair's or sofa's box includes its backrest; a stool or bench is sat on at
+// its top).
 double seat_height(const SceneObject& seat) {
-  const double h = seat.box3d->size.z();
-  if (seat.label == "chair") return 0.53 * h;
-  if (seat.label == "sofa") return 0.5 * h;
-  return h;
+  const CategoryTable& cats = CategoryTable::builtin();
+  return cats[seat.category >= 0 ? seat.category : cats.find(seat.label)].seat_height_fraction * seat.box3d->size.z();
 }
 
 Vec3 person_offset(const HumanPose& p, int key_a, int key_b, const Vec3& target_world) {
@@ -215,7 +213,7 @@ bool RoomBuilder::add_person(int k) {
   const bool sitting = seat >= 0;
   const bool shifted = options_.world == SynthWorld::kShifted;
   // Where the sitter sits, above the seat's bottom; and the pelvis above the seat.
-  double seat_surface = 0, pelvis_above_seat = kSittingPelvisAboveSeatM;
+  double seat_surface = 0, pelvis_above_seat = kSeatDropM;
   if (!shifted) {
     pose.joint_local = local_pose(act, rng_);
     pose.scale = 1.0 + 0.05 * clipped_normal(rng_);
@@ -229,7 +227,7 @@ bool RoomBuilder::add_person(int k) {
     if (sitting) {
       const SceneObject& s = scene_.objects[seat];
       seat_surface = draw_shifted_seat_height(s.label, s.box3d->size.z(), rng_);
-      pelvis_above_seat = kSittingPelvisAboveSeatM * pose.scale * (1.0 + 0.1 * clipped_normal(rng_));
+      pelvis_above_seat = kSeatDropM * pose.scale * (1.0 + 0.1 * clipped_normal(rng_));
       context.pelvis_above_floor_m = s.box3d->bottom_z() - floor_ + seat_surface + pelvis_above_seat;
       if (table >= 0)
         context.table_above_pelvis_m = scene_.objects[table].box3d->top_z() - floor_ - context.pelvis_above_floor_m;

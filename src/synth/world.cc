@@ -29,9 +29,9 @@ constexpr ShiftedSize kSizes[] = {
    "bar and counter stools 0.65-0.80 m high beside low 0.45 m stools; the table has 0.55 m"},
   {"bench", {1.40, 0.40, 0.46}, {0.60, 0.18, 0.15}, 0.30, 0.38, 0.65,
    "seat height 0.43-0.48 m by seating standards, lengths from 0.9 m entry benches to 2 m"},
-  {"bed", {1.75, 2.15, 1.05}, {0.55, 0.30, 0.35}, 0.90, 0.45, 1.60,
-   "beds with headboards, 1.0-1.4 m tall in SUN RGB-D (its mean 2.11 x 1.62 x 0.93 counts the beds without; "
-   "the shared samples' boxes are 1.4-2.0 m high); the table's 0.6 m is a mattress top"},
+  {"bed", {1.75, 2.15, 1.25}, {0.55, 0.30, 0.35}, 0.90, 0.45, 1.80,
+   "beds boxed to the top of their headboards, 1.0-1.4 m (SUN RGB-D's mean 2.11 x 1.62 x 0.93, the model's "
+   "table since 2026-12-18, counts the beds without; the shared samples' boxes are 1.4-2.0 m high)"},
   // Tables: x the long side.
   {"table", {1.40, 0.85, 0.72}, {0.60, 0.38, 0.14}, 0.50, 0.45, 1.05,
    "SUN RGB-D mean 1.28 x 0.79 x 0.72, longer; side and bar-height tables widen the height"},
@@ -42,8 +42,8 @@ constexpr ShiftedSize kSizes[] = {
   {"dining_table", {1.80, 0.95, 0.76}, {0.60, 0.30, 0.06}, 0.70, 0.66, 0.86,
    "six-seat tables 1.6-2.0 m; the height 0.72-0.78 m is standard, so its spread is 1.2x, not 1.5x"},
   // Storage.
-  {"night_stand", {0.62, 0.48, 0.70}, {0.20, 0.16, 0.20}, 0.30, 0.40, 1.00,
-   "SUN RGB-D mean 0.63 x 0.50 x 0.68; the shared samples 0.62-0.92 wide, 0.68-0.97 high"},
+  {"night_stand", {0.76, 0.48, 0.74}, {0.20, 0.16, 0.20}, 0.30, 0.40, 1.00,
+   "the shared samples' night stands, 0.62-0.92 wide and 0.68-0.97 high (SUN RGB-D mean 0.63 x 0.50 x 0.68)"},
   {"dresser", {1.25, 0.55, 1.20}, {0.55, 0.16, 0.40}, 0.35, 0.70, 2.10,
    "SUN RGB-D mean 1.00 x 0.53 x 1.17; the shared samples 1.2-1.6 wide, 0.9-2.1 high (with mirrors)"},
   {"cabinet", {0.95, 0.52, 1.25}, {0.65, 0.22, 0.70}, 0.30, 0.40, 2.30,
@@ -148,11 +148,11 @@ CameraDraw draw_shifted_camera(Rng& rng) {
 double draw_stature_m(Rng& rng) {
   // Adult statures as European and North American surveys give them (NCD-RisC 2016:
   // national means of about 1.62-1.70 m for women and 1.75-1.83 m for men, standard
-  // deviations near 0.07 m): the mixture spans 1.50-1.95 m, against the default mode's
+  // deviations near 0.07 m): the mixture spans 1.45-2.00 m, against the default mode's
   // 1.75 m +- 5 %.
   const bool woman = rng.uniform() < 0.5;
   const double h = woman ? 1.63 + 0.07 * rng.normal() : 1.77 + 0.075 * rng.normal();
-  return std::clamp(h, 1.50, 1.95);
+  return std::clamp(h, 1.45, 2.00);
 }
 
 }  // namespace holistic::synth_detail
