@@ -226,11 +226,12 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
 }
 
 // The claim, on the benchmark's kind of input (jittered, missed and false
-// detections, noisy keypoints): run improves on init. 40 scenes of the published range.
+// detections, noisy keypoints): run improves on init. The published range's 200 scenes:
+// on 40 of them the pose gain (4 mm on 200) is within the sample's noise.
 TEST(SceneInit, RunImprovesOnInitFromNoisyDetections) {
   EvalSums init_sums, run_sums;
   const SynthOptions synth;
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < 200; ++k) {
     const SynthScene s = generate_scene(synth, k);
     const RunResult run = init_and_infer(s.observations, SceneInitOptions{}, InferOptions{});
     init_sums.merge(evaluate_scene(run.initial, s.truth));
@@ -241,7 +242,7 @@ TEST(SceneInit, RunImprovesOnInitFromNoisyDetections) {
   const double init_2d = init_sums.iou2d.value(), run_2d = run_detected.iou2d.value();
   const double init_3d = init_sums.iou3d.value(), run_3d = run_detected.iou3d.value();
   const double init_depth = init_sums.depth_m.value(), run_depth = run_detected.depth_m.value();
-  std::printf("[40 synthetic scenes from noisy detections]  2D IoU  3D IoU  depth (m)  pose 2D (px)  pose 3D (m)\n");
+  std::printf("[200 synthetic scenes from noisy detections]  2D IoU  3D IoU  depth (m)  pose 2D (px)  pose 3D (m)\n");
   std::printf("  init   %6.3f  %6.3f  %6.3f  %6.2f  %6.3f\n", init_2d, init_3d, init_depth,
               init_sums.pose2d_px.value(), init_sums.pose3d_m.value());
   std::printf("  run    %6.3f  %6.3f  %6.3f  %6.2f  %6.3f\n", run_2d, run_3d, run_depth, run_sums.pose2d_px.value(),
@@ -252,7 +253,8 @@ TEST(SceneInit, RunImprovesOnInitFromNoisyDetections) {
   EXPECT_LT(run_sums.pose3d_m.value(), init_sums.pose3d_m.value());
   // Init fits each box to its detection alone; run keeps that fit while it adds support,
   // collision and interactions. The 200-scene benchmark gains 0.5 points (docs/init.md);
-  // on 40 scenes the gain is within the detections' noise, so the claim here is "kept".
+  // with init's boxes held as evidence it gives up 0.2 points (0.875 -> 0.873), so the claim
+  // here is "kept".
   EXPECT_GT(run_2d, init_2d - 0.005);
 }
 

@@ -49,12 +49,14 @@ struct SceneInitOptions {
   // yaws and its depth error rose from 0.123 to 0.158 m on the synthetic scenes).
   double run_yaw_init_std_rad = 0.0;
   // The spreads init writes for what it estimated (box3d_std of each box it placed,
-  // camera.pose_std of a camera it estimated; docs/scene-format.md, "3D evidence"). Zero:
-  // init's estimates come from the same 2D observations inference scores, so they are no
-  // evidence of their own, and `holistic infer` on init's output (as `run`) does not hold
-  // them in place.
-  BoxSpread estimate_box_std;
-  CameraSpread estimate_camera_std;
+  // camera.pose_std of a camera it estimated; docs/scene-format.md, "3D evidence"), so
+  // that `holistic infer` on init's output (as `run` does) holds them as loosely as a 3D
+  // detector's. They come from the same 2D observations inference scores, but also from
+  // what init weighed that the chain sees only one state at a time (every yaw and support
+  // hypothesis fitted); left free (zeros), inference drifted where the energy is flat and
+  // made the real benchmark's 3D worse than init's (3D IoU 0.206 -> 0.159; held: 0.208).
+  BoxSpread estimate_box_std{Vec3(0.5, 0.5, 0.15), 0.2};
+  CameraSpread estimate_camera_std{0.05, 0.15};
 
   bool validate(std::string* error) const;
 };
