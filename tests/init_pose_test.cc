@@ -20,6 +20,12 @@ namespace {
 
 // ---- Solver --------------------------------------------------------------------------
 
+
+// The energy's stature reference is the standing template's size (scene/skeleton.h).
+TEST(PoseLibrary, StandingTemplateIsTheStatureReference) {
+  EXPECT_NEAR(leg_and_trunk_length_m(pose_template(false, kStand)), kReferenceLegAndTrunkM, 1e-5);
+}
+
 TEST(LiftSolver, RosenbrockReachesItsMinimum) {
   // r = (10 (y - x^2), 1 - x): the minimum 0 is at (1, 1), down a curved valley.
   const ResidualFunction f = [](const Eigen::VectorXd& x, Eigen::VectorXd* r) {

@@ -216,13 +216,12 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   EXPECT_GT(a.iou2d, 0.95);
   EXPECT_GT(a.iou3d, 0.35);
   EXPECT_LT(a.depth, 0.2);
-  // Known shortfall (docs/init.md, "run"): on these exact, noise-free boxes of
-  // category-mean sizes init is all but right, and run's 3D IoU ends about init's, below
-  // it with seed 1 (0.401 vs 0.416; seeds 2 and 3: 0.408, 0.421): the yaws and sizes the
-  // 2D fit does not pin drift with the chain. Strict: when the engine fixes this it fails,
-  // and the check becomes EXPECT_GT. From noisy detections run does improve 3D IoU (the
-  // next test).
-  EXPECT_LT(b.iou3d, a.iou3d) << "3D IoU now improves on init: make this EXPECT_GT";
+  // On these exact, noise-free boxes of category-mean sizes init is all but right; run
+  // used to end below it (0.401 vs 0.416 at commit c8c3940: yaws and sizes the 2D fit does
+  // not pin drifted with the chain). With init's boxes held as evidence and the stature
+  // prior measured from the bones it ends above (0.377 vs 0.371, 2026-12-18).
+  EXPECT_GT(b.iou3d, a.iou3d);
+  EXPECT_LT(b.depth, a.depth);
 }
 
 // The claim, on the benchmark's kind of input (jittered, missed and false

@@ -34,6 +34,7 @@ struct BenchArgs {
   int frames = 12;           // i3DB frames per recording
   std::string route = "all"; // perturbed | observations | all
   bool camera_given = false;
+  bool i3db_adult = false;
   std::string world = "model-priors";
 };
 
@@ -48,6 +49,7 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   o.diagnose = a.diagnose;
   o.keep_scenes = !a.save.empty();
   o.camera_given = a.camera_given;
+  o.i3db.scale_to_adult = a.i3db_adult;
   if (a.route != "all" && a.route != "perturbed" && a.route != "observations") {
     std::cerr << "holistic bench: --route: expected perturbed, observations or all, got '" << a.route << "'\n";
     return kExitBadInput;
@@ -291,6 +293,9 @@ Runner register_bench(CLI::App& app) {
   app.add_option("--route", a->route,
                  "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
                  "inference, from 2D alone) or all (default)");
+  app.add_flag("--i3db-adult-scale", a->i3db_adult,
+               "With --real: scale each i3DB recording about the camera so its people have an adult's size "
+               "(its 3D is monocular; as recorded they measure 0.86 of a 1.75 m adult; docs/benchmark.md)");
   app.add_flag("--camera-given", a->camera_given,
                "With --real: give init the true camera (rotation and height) on the observations route, to "
                "see what the objects and people reach when the camera is right");

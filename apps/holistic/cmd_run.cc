@@ -2,6 +2,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "commands.h"
 #include "import_cli.h"
@@ -12,7 +13,7 @@ namespace holistic::cli {
 namespace {
 
 struct RunArgs {
-  std::string input, output, init_output;
+  std::string input, output, init_output, trace;
   std::shared_ptr<ImportArgs> import = std::make_shared<ImportArgs>();
   PipelineFlags flags;
   bool quiet = false;
@@ -27,6 +28,7 @@ int run_run(const RunArgs& a) {
     std::cerr << "holistic run: " << why << "\n";
     return kExitBadInput;
   }
+  infer_options.record_trace = !a.trace.empty();
   ImportReport imported;
   RunResult result;
   try {
@@ -36,12 +38,16 @@ int run_run(const RunArgs& a) {
     return kExitBadInput;
   }
   for (const std::string& w : imported.warnings) std::cerr << "warning: " << w << "\n";
+  // Every output is written atomically; when one fails, the ones this run wrote go too.
+  std::vector<std::string> written;
   try {
-    if (!a.init_output.empty()) write_scene_file(a.init_output, result.initial);
+    if (!a.init_output.empty()) write_scene_file(a.init_output, result.initial), written.push_back(a.init_output);
     write_scene_file(a.output, result.scene);
+    written.push_back(a.output);
+    if (!a.trace.empty()) write_text_atomic(a.trace, trace_csv(result.infer.trace));
   } catch (const std::exception& e) {
     std::cerr << "holistic run: " << e.what() << "\n";
-    if (!a.init_output.empty()) std::remove(a.init_output.c_str());
+    for (const std::string& f : written) std::remove(f.c_str());
     return kExitBadInput;
   }
   if (!a.quiet) {
@@ -51,7 +57,8 @@ int run_run(const RunArgs& a) {
                   result.infer.total_before, result.infer.total_after,
                   static_cast<long long>(result.infer.proposals), static_cast<unsigned long long>(a.flags.seed));
     std::cout << line;
-    std::cout << "wrote " << a.output << (a.init_output.empty() ? "" : " and " + a.init_output) << "\n";
+    std::cout << "wrote " << a.output << (a.init_output.empty() ? "" : ", " + a.init_output)
+              << (a.trace.empty() ? "" : ", " + a.trace) << "\n";
   }
   return kExitOk;
 }
@@ -74,6 +81,7 @@ Runner register_run(CLI::App& app) {
   app.add_option("--config", a->flags.config,
                  "JSON file of inference options, as for `holistic infer` (docs/inference.md)");
   app.add_option("--init-output", a->init_output, "Also write the scene as init left it");
+  app.add_option("--trace", a->trace, "Write inference's annealing trace (energy per accepted proposal) as CSV");
   app.add_flag("--no-hoi", a->flags.no_hoi, "Ablation: no interaction energy, matching or top-down sampling");
   app.add_flag("--no-physics", a->flags.no_physics, "Ablation: no support or collision energy");
   add_import_options(app, a->import);
@@ -83,7 +91,8 @@ Runner register_run(CLI::App& app) {
       "cut by the image border are shown to inference with their cut sides extended to init's\n"
       "projection, since the energy compares uncut projections; the output keeps the given\n"
       "boxes. People without enough keypoints to place take no part and come back as they were.\n"
-      "Example: holistic run ../shared/data/total3d-demo/1 -o out.json --seed 7");
+      "Init's boxes and camera are held as loose evidence (box3d_std, camera.pose_std; see\n"
+      "docs/init.md). Example: holistic run ../shared/data/total3d-demo/1 -o out.json --seed 7");
   return [a]() { return run_run(*a); };
 }
 

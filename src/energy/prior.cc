@@ -62,7 +62,7 @@ double PriorTerm::factor_value(int f, const StateView& view) const {
     return e;
   }
   const int j = i - problem_->num_objects();
-  return 0.5 * sq((view.human(j).pose.scale - 1.0) / kHumanScaleStd);
+  return 0.5 * sq((view.human(j).pose.scale / problem_->humans[j].reference_scale - 1.0) / kHumanScaleStd);
 }
 
 }  // namespace holistic

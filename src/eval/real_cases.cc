@@ -110,7 +110,8 @@ Scene perturbed_start(const Scene& truth, const Scene& observations, const RealN
     h.pose = p;
     h.actions = truth.humans[t].actions;
   }
-  return s;
+  // As `holistic infer` would read the document: a pose's scale is baked into its joints.
+  return round_trip(s, "perturbed start");
 }
 
 std::vector<RealCase> i3db_cases(const fs::path& i3db_dir, const I3dbSceneOptions& options, const RealNoise& noise,
@@ -124,6 +125,7 @@ std::vector<RealCase> i3db_cases(const fs::path& i3db_dir, const I3dbSceneOption
     const I3dbSequence seq = load_i3db(dir);
     const I3dbFloor floor = estimate_i3db_floor(seq, 0.08, options.max_disagreement_px);
     const std::vector<I3dbObject> objects = i3db_objects(load_i3db_parts(dir), floor);
+    const double scale = options.scale_to_adult ? i3db_adult_scale(seq, options.max_disagreement_px) : 1.0;
     for (int index : i3db_frame_choice(seq, options)) {
       const I3dbFrame& f = seq.frames[index];
       RealCase c;
@@ -131,7 +133,12 @@ std::vector<RealCase> i3db_cases(const fs::path& i3db_dir, const I3dbSceneOption
       char frame[16];
       std::snprintf(frame, sizeof frame, "%05d", f.frame);
       c.name = c.group + "/" + frame;
-      c.truth = round_trip(i3db_truth_scene(seq, floor, objects, f, options), c.name);
+      Scene truth = i3db_truth_scene(seq, floor, objects, f, options);
+      if (scale != 1.0) {
+        scale_about_camera(scale, &truth);
+        truth.meta["source"]["scale_to_adult"] = scale;
+      }
+      c.truth = round_trip(truth, c.name);
       Scene obs = jittered_observations(c.truth, noise, seed + out.size());
       if (keypoints == KeypointSource::kDetected) {
         SceneHuman& h = obs.humans.at(0);

@@ -84,6 +84,8 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     obs.keypoints = h.keypoints;
     for (const auto& [label, p] : h.actions)
       if (auto a = parse_action(label)) obs.actions[*a] = p;
+    const double local_m = leg_and_trunk_length_m(h.pose->joint_local);
+    obs.reference_scale = local_m > 0.1 ? kReferenceLegAndTrunkM / local_m : 1.0;
     P.humans.push_back(obs);
     S.humans.push_back(HumanGeometry::from_pose(*h.pose));
   }

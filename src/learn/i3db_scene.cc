@@ -155,6 +155,31 @@ std::vector<I3dbObject> i3db_objects(const std::vector<I3dbPart>& parts, const I
   return out;
 }
 
+double i3db_adult_scale(const I3dbSequence& seq, double max_disagreement_px) {
+  std::vector<double> lengths;
+  for (const I3dbFrame& f : seq.frames)
+    if (f.has_gt && f.gt_2d_median_px <= max_disagreement_px) lengths.push_back(leg_and_trunk_length_m(f.gt_cam));
+  if (lengths.empty()) return 1.0;
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  return kReferenceLegAndTrunkM / lengths[lengths.size() / 2];
+}
+
+void scale_about_camera(double k, Scene* s) {
+  auto box = [k](YawBox& b) {
+    b.center *= k;
+    b.size *= k;
+  };
+  if (s->layout) box(*s->layout);
+  for (SceneObject& o : s->objects)
+    if (o.box3d) box(*o.box3d);
+  for (SceneHuman& h : s->humans)
+    if (h.pose) {
+      Joints3 j = h.pose->joints_in_world();
+      for (Vec3& p : j) p *= k;
+      h.pose = HumanPose::from_joints(j);
+    }
+}
+
 std::vector<int> i3db_frame_choice(const I3dbSequence& seq, const I3dbSceneOptions& options) {
   std::vector<int> ok;
   for (int i = 0; i < static_cast<int>(seq.frames.size()); ++i) {

@@ -55,8 +55,24 @@ struct I3dbSceneOptions {
   // A sitter's seat: the seat category object whose footprint, grown by this margin, holds
   // the pelvis, nearest first.
   double seat_margin_m = 0.25;
+  // i3DB's 3D is monocular (iMapper fits LCR-Net's 3D poses), so its absolute scale is a
+  // choice: its people's legs and trunks measure 0.86-0.87 of a 1.75 m adult's, and over
+  // the floor fitted to their ankles its chairs stand 0.73 m and its couches 0.69-0.81 m
+  // high. true: each recording is scaled about the camera (which leaves every image as it
+  // is) so that its people's median leg and trunk length is the reference adult's
+  // (i3db_adult_scale). false (the default, the real-scenes issue's frames): as recorded.
+  bool scale_to_adult = false;
   bool validate(std::string* error) const;
 };
+
+// The factor that gives a recording's people (the GT skeletons of its frames that agree
+// with the detection) the reference adult's median leg and trunk length
+// (scene/skeleton.h kReferenceLegAndTrunkM).
+double i3db_adult_scale(const I3dbSequence& sequence, double max_disagreement_px = 60.0);
+
+// The scene scaled by `factor` about the camera (every position and size; angles and the
+// image stay), e.g. a monocular dataset's arbitrary scale set to another.
+void scale_about_camera(double factor, Scene* scene);
 
 // The frames `options` picks from a recording, in frame order.
 std::vector<int> i3db_frame_choice(const I3dbSequence& sequence, const I3dbSceneOptions& options);

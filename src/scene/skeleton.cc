@@ -71,6 +71,15 @@ Joints3 HumanPose::joints_in_world() const {
 
 Vec3 HumanPose::forward() const { return Vec3(std::cos(yaw), std::sin(yaw), 0.0); }
 
+double leg_and_trunk_length_m(const Joints3& j) {
+  constexpr int kBones[][2] = {{kPelvis, kRightHip}, {kRightHip, kRightKnee}, {kRightKnee, kRightAnkle},
+                               {kPelvis, kLeftHip},  {kLeftHip, kLeftKnee},   {kLeftKnee, kLeftAnkle},
+                               {kPelvis, kSpine},    {kSpine, kThorax}};
+  double sum = 0;
+  for (const auto& b : kBones) sum += (j[b[0]] - j[b[1]]).norm();
+  return sum;
+}
+
 HumanPose HumanPose::from_joints(const Joints3& joints_in_world) {
   HumanPose pose;
   pose.scale = 1.0;

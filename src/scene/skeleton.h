@@ -31,6 +31,14 @@ inline Joints3 zero_joints() {
 // A person's pose. The person's own frame has +x forward (the way the chest faces),
 // +y to the person's left, +z up, origin at the pelvis. World joints are
 //   joint_in_world[j] = pelvis_in_world + scale * Rz(yaw) * joint_local[j].
+// Length (m) of the legs and trunk: both hips, thighs and shins from the pelvis, and the
+// spine to the thorax (the neck and head are left out: datasets define them differently).
+// A person's size, whatever the pose.
+double leg_and_trunk_length_m(const Joints3& joints);
+// That length for the standing template of an adult of 1.75 m (init/pose_library.h; a
+// test holds them equal): the reference of a person's scale.
+constexpr double kReferenceLegAndTrunkM = 2.441838;
+
 struct HumanPose {
   double scale = 1.0;
   Vec3 pelvis_in_world = Vec3::Zero();  // metres

@@ -1,0 +1,151 @@
+// The real-data benchmark (eval/real_bench.h) on ../shared/data: real i3DB skeletons and
+// furniture, the SUN RGB-D samples, the Total3D demo photos. Pins the figures of
+// docs/benchmark.md ("Real data") with margins a regression would break.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "eval/real_bench.h"
+#include "shared_data.h"
+
+namespace holistic {
+namespace {
+
+RealBenchResult bench(bool adult_scale) {
+  RealBenchOptions o;
+  o.data_dir = testing::shared_dir() / "data";
+  o.threads = 2;
+  o.i3db.scale_to_adult = adult_scale;
+  o.total3d = !adult_scale;
+  return run_real_bench(o);
+}
+
+const RealBenchResult& real() {
+  static const RealBenchResult r = bench(false);
+  return r;
+}
+
+const RealRoute& route(const std::string& name, const RealBenchResult& r = real()) {
+  for (const RealRoute& x : r.routes)
+    if (x.name == name) return x;
+  throw std::runtime_error("no route " + name);
+}
+
+// [group][variant] by name; "all" is the last row.
+const std::array<RealMetrics, kNumVariants>& group(const RealRoute& r, const std::string& name) {
+  for (size_t g = 0; g < r.groups.size(); ++g)
+    if (r.groups[g] == name) return r.metrics[g];
+  if (name == "all") return r.metrics.back();
+  throw std::runtime_error("no group " + name);
+}
+
+TEST(RealBench, CasesComeFromEveryRecordingAndTheSamples) {
+  HOLISTIC_REQUIRE_SHARED();
+  const RealRoute& p = route("perturbed");
+  EXPECT_EQ(p.groups, (std::vector<std::string>{"i3db/Scene04", "i3db/Scene13", "sunrgbd"}));
+  EXPECT_EQ(group(p, "i3db/Scene13")[kInitialState].scenes, 12);
+  EXPECT_EQ(group(p, "sunrgbd")[kInitialState].scenes, 4);
+  std::printf("%s", real_bench_tables(real()).c_str());
+}
+
+// From a 3D detector's start (the truth perturbed), inference improves the 3D on every
+// recording: 3D IoU up, depth error down; and the pose.
+TEST(RealBench, PerturbedStartImproves3dOnEveryRecording) {
+  HOLISTIC_REQUIRE_SHARED();
+  const RealRoute& p = route("perturbed");
+  for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd", "all"}) {
+    const RealMetrics& start = group(p, g)[kInitialState];
+    const RealMetrics& full = group(p, g)[kFullModel];
+    // Measured (2026-12-18): Scene04 0.286 -> 0.425, Scene13 0.207 -> 0.336, SUN RGB-D
+    // 0.403 -> 0.496; depth 0.319 -> 0.270, 0.287 -> 0.243, 0.181 -> 0.150 m.
+    EXPECT_GT(full.iou3d, start.iou3d + 0.07) << g;
+    EXPECT_LT(full.depth_m, start.depth_m - 0.02) << g;
+    EXPECT_GT(full.iou2d, start.iou2d + 0.25) << g;
+  }
+  const RealMetrics& all = group(p, "all")[kFullModel];
+  const RealMetrics& start = group(p, "all")[kInitialState];
+  EXPECT_GT(all.iou3d, 0.38);   // 0.397
+  EXPECT_LT(all.depth_m, 0.25); // 0.240
+  EXPECT_LT(all.pose3d_m, start.pose3d_m - 0.01);  // 0.397 -> 0.379
+  EXPECT_LT(group(p, "i3db/Scene04")[kFullModel].pose3d_m, group(p, "i3db/Scene04")[kInitialState].pose3d_m - 0.03);
+  // Physics helps the objects (3D IoU 0.372 without, depth 0.250) and the people (0.482).
+  EXPECT_GT(all.iou3d, group(p, "all")[kWithoutPhysics].iou3d + 0.01);
+  EXPECT_LT(all.depth_m, group(p, "all")[kWithoutPhysics].depth_m);
+  EXPECT_LT(all.pose3d_m, group(p, "all")[kWithoutPhysics].pose3d_m - 0.05);
+}
+
+// i3DB as recorded has people of 0.86 of a 1.75 m adult's size (its 3D is monocular), and
+// the stature prior is an adult's: scaled to adult size (scale_to_adult), inference
+// improves every recording's pose and, from 2D alone, places people within 0.1 m of
+// their depth.
+TEST(RealBench, AdultScaledI3dbPeopleImproveAndLandAtTheirDepth) {
+  HOLISTIC_REQUIRE_SHARED();
+  const RealBenchResult r = bench(true);
+  const RealRoute& p = route("perturbed", r);
+  for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "all"}) {
+    const auto& m = group(p, g);
+    EXPECT_GT(m[kFullModel].iou3d, m[kInitialState].iou3d + 0.07) << g;
+    EXPECT_LT(m[kFullModel].depth_m, m[kInitialState].depth_m - 0.02) << g;
+    EXPECT_LT(m[kFullModel].pose3d_m, m[kInitialState].pose3d_m - 0.05) << g;  // all: 0.397 -> 0.289
+  }
+  const auto& o = group(route("observations", r), "all");
+  EXPECT_LT(std::abs(o[kFullModel].root_depth_bias_m), 0.1);  // -0.044 (init +0.120)
+  EXPECT_LT(o[kFullModel].pose3d_m, o[kInitialState].pose3d_m);  // 0.388 -> 0.371
+  EXPECT_GE(o[kFullModel].iou3d, o[kInitialState].iou3d);        // 0.227 -> 0.228
+}
+
+// Known shortfalls of the perturbed route (docs/benchmark.md): as recorded, Scene13's
+// people end a little worse than they started (0.376 -> 0.383 m; the adult stature prior
+// grows its small people and slides them away); without the interactions the objects are
+// a little better (3D IoU 0.402 vs 0.397: a seat's sit anchor sits higher on i3DB's
+// floor-cut couch boxes than on real ones). Strict: whoever fixes one turns its check
+// around.
+TEST(RealBench, PerturbedKnownShortfalls) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto& all = group(route("perturbed"), "all");
+  const auto& s13 = group(route("perturbed"), "i3db/Scene13");
+  EXPECT_GT(s13[kFullModel].pose3d_m, s13[kInitialState].pose3d_m) << "Scene13's pose now improves: flip";
+  EXPECT_GT(all[kWithoutHoi].iou3d, all[kFullModel].iou3d) << "interactions now help 3D IoU: flip";
+}
+
+// From 2D alone, run is at least as good as init on 3D IoU, depth and both pose errors,
+// the camera within 3 degrees, and the full model beats the ablations.
+TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto& all = group(route("observations"), "all");
+  const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
+  EXPECT_GE(run.iou3d, init.iou3d);         // 0.206 -> 0.207
+  EXPECT_LE(run.depth_m, init.depth_m);     // 0.468 -> 0.463 m
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.1);  // 0.626 -> 0.489 m
+  EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.2 px
+  EXPECT_LT(run.pitch_err_deg, 3.0);             // 2.43
+  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.14
+  EXPECT_GT(init.iou3d, 0.19);  // the camera init (robust scale 1 spread): 0.157 before
+  EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
+  EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
+  EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
+  // Known shortfalls, strict: run gives up a point of 2D IoU to the physics (0.907 ->
+  // 0.894), and people stand 0.39 m too far: i3DB's people and furniture heights measure
+  // 0.85 of real adults' and furniture's over the floor fitted to the ankles, which no
+  // real-world size prior can see (docs/benchmark.md; scaled to adult size, the next
+  // test, the bias is -0.04 m).
+  EXPECT_LT(run.iou2d, init.iou2d) << "run now keeps the 2D fit: flip";
+  EXPECT_GT(run.root_depth_bias_m, 0.25) << "the people's depth bias is gone: flip";
+}
+
+// The Total3D demo photos after run: every object rests on the floor, another object or
+// a wall within 5 cm, no category is unknown, and the boxes still fit the detections.
+TEST(RealBench, Total3dPhotosArePlausible) {
+  HOLISTIC_REQUIRE_SHARED();
+  ASSERT_EQ(real().total3d.size(), 3u);
+  for (const Total3dCheck& c : real().total3d) {
+    EXPECT_EQ(c.resting, c.objects) << c.name;
+    EXPECT_EQ(c.unknown_category, 0) << c.name;
+    EXPECT_GT(c.iou2d_run, 0.9) << c.name;
+    EXPECT_LT(c.worst_gap_m, 0.05) << c.name;
+    EXPECT_LT(c.outside_m3, 0.01) << c.name;
+  }
+}
+
+}  // namespace
+}  // namespace holistic
