@@ -1,5 +1,5 @@
-// Speed of the sampler (issue 2's figures): proposals per second on rooms of 5, 20 and
-// 100 objects with 1-4 people; full inference with the default schedule on a 10-object,
+// Speed of the sampler (issues 2 and 11): proposals per second on rooms of 5 to 100
+// objects with 1-4 people (objects/people 5/1, 10/2, 20/2, 20/4, 100/1, 100/4); full inference with the default schedule on a 10-object,
 // 2-person scene; the incremental evaluation of one proposal against a full recompute.
 #include <benchmark/benchmark.h>
 
@@ -25,7 +25,11 @@ struct Prepared {
 };
 
 // Proposals per second of the MH sampler (each proposal scores both directions of a
-// move and, when the acceptance test needs it, one step beyond).
+// move and, when the acceptance test needs it, one step beyond). The proposals run in
+// blocks of kBlock, as infer() runs them (a block per support re-choice): a call per
+// proposal would time run()'s set-up (two pow and a sqrt) with every proposal, which
+// infer() pays once per block.
+constexpr int kBlock = 1000;
 void BM_Proposals(benchmark::State& st) {
   Prepared p(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
   EnergyModel model(p.options.weights);
@@ -35,17 +39,17 @@ void BM_Proposals(benchmark::State& st) {
   const PhaseSchedule schedule{1000000, 0.1, 0.01};
   int it = 0;
   for (auto _ : st) {
-    sampler.run(schedule, it % 1000000, it % 1000000 + 1, 1);
-    ++it;
+    sampler.run(schedule, it % 1000000, it % 1000000 + kBlock, 1);
+    it += kBlock;
   }
-  st.SetItemsProcessed(st.iterations());
+  st.SetItemsProcessed(st.iterations() * kBlock);
   st.counters["accept_rate"] = static_cast<double>(sampler.stats().accepted) / sampler.stats().proposals;
 }
-// A fixed number of proposals: the chain's state, and with it the cost of a proposal,
-// changes as it runs, so letting the library pick the count (it picked 616k in one run
-// and 754k in the next) moved the figure by a third between identical binaries.
+// A fixed number of proposals (500k): the chain's state, and with it the cost of a
+// proposal, changes as it runs, so letting the library pick the count (it picked 616k in
+// one run and 754k in the next) moved the figure by a third between identical binaries.
 BENCHMARK(BM_Proposals)->Args({5, 1})->Args({10, 2})->Args({20, 2})->Args({20, 4})->Args({100, 1})->Args({100, 4})
-    ->Iterations(500000);
+    ->Iterations(500000 / kBlock);
 
 // The default four-phase schedule end to end (scene conversion and writing back included).
 void BM_FullInference(benchmark::State& st) {
