@@ -16,7 +16,8 @@ double PriorTerm::size_energy(const Vec3& size, const Vec3& mean, const Vec3& st
 }
 
 double PriorTerm::wall_energy(const YawBox& layout, const YawBox& observed, double std_m) {
-  const double c = std::cos(observed.yaw), s = std::sin(observed.yaw);
+  double c, s;
+  cached_sincos(observed.yaw, &s, &c);
   double e = 0;
   for (int axis = 0; axis < 2; ++axis) {
     const Vec2 dir = axis == 0 ? Vec2(c, s) : Vec2(-s, c);
@@ -34,6 +35,12 @@ void PriorTerm::bind(const Problem& problem, const SceneState&) {
   problem_ = &problem;
   clear_factors(problem.num_nodes());
   add_factor(kLayoutNode);  // factor 0: camera height
+  // sin and cos of 4 yaw0 once (a hundred fixed angles would crowd the sincos memo).
+  yaw_init_sincos_.resize(problem.num_objects());
+  for (int i = 0; i < problem.num_objects(); ++i) {
+    const double a = 4.0 * problem.objects[i].yaw_init_rad;
+    yaw_init_sincos_[i] = {std::sin(a), std::cos(a)};
+  }
   for (int i = 0; i < problem.num_objects(); ++i) add_factor(problem.object_node(i));
   for (int j = 0; j < problem.num_humans(); ++j) add_factor(problem.human_node(j));
   finish_factors();
@@ -54,9 +61,9 @@ double PriorTerm::factor_value(int f, const StateView& view) const {
     const double s = problem_->yaw_init_std_rad;
     if (s > 0 && std::isfinite(o.yaw_init_rad)) {
       // cos 4(a - b) from memoised sines and cosines: a std::cos here was 4 % of a proposal.
-      double sa, ca, sb, cb;
+      double sa, ca;
       cached_sincos(4.0 * b.yaw, &sa, &ca);
-      cached_sincos(4.0 * o.yaw_init_rad, &sb, &cb);
+      const double sb = yaw_init_sincos_[i].s, cb = yaw_init_sincos_[i].c;
       e += (1.0 - (ca * cb + sa * sb)) / (16.0 * s * s);
     }
     return e;

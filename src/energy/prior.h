@@ -36,6 +36,8 @@ class PriorTerm final : public FactorTerm {
 
  private:
   const Problem* problem_ = nullptr;
+  struct SinCos { double s, c; };
+  std::vector<SinCos> yaw_init_sincos_;  // per object: of 4 yaw_init_rad
 };
 
 }  // namespace holistic

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 namespace {
 
@@ -20,7 +22,8 @@ YawBox seat_patch(const HumanGeometry& h) {
 }  // namespace
 
 double distance_to_nearest_wall(const YawBox& box, const YawBox& layout) {
-  const double c = std::cos(-layout.yaw), s = std::sin(-layout.yaw);
+  double c, s;
+  cached_sincos(-layout.yaw, &s, &c);
   const ConvexPolygon fp = box.footprint();
   double best = 1e9;
   // Per wall, the corner nearest to it decides the gap (negative when through the wall).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/trig.h"
+
 namespace holistic {
 namespace {
 
@@ -88,7 +90,8 @@ void apply_move(const Problem& problem, const Move& m, double multiple, NodeValu
     const int ax = m.axis / 2;
     const double sign = (m.axis % 2 == 0) ? 1.0 : -1.0;
     L.size[ax] += d;
-    const double c = std::cos(L.yaw), s = std::sin(L.yaw);
+    double c, s;
+    cached_sincos(L.yaw, &s, &c);
     const Vec3 dir = ax == 0 ? Vec3(c, s, 0) : Vec3(-s, c, 0);
     L.center += 0.5 * d * sign * dir;
     return;

@@ -1,5 +1,7 @@
 #include "scene/skeleton.h"
 
+#include "geometry/trig.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -59,8 +61,12 @@ Vec3 HumanPose::joint_in_world(int j) const {
 }
 
 Joints3 HumanPose::joints_in_world() const {
-  // One sincos for all joints: this runs on every proposal that moves a person.
-  const double c = std::cos(yaw) * scale, s = std::sin(yaw) * scale;
+  // One memoised sincos for all joints: this runs on every proposal that moves a person,
+  // and most of those moves keep the yaw.
+  double c, s;
+  cached_sincos(yaw, &s, &c);
+  c *= scale;
+  s *= scale;
   Joints3 out;
   for (int j = 0; j < kNumJoints; ++j) {
     const Vec3& l = joint_local[j];
