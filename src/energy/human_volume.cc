@@ -18,11 +18,15 @@ YawBox part_box(const HumanPose& pose, double cy, double sy, std::initializer_li
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  lo -= Vec3(rx, ry, down);
-  hi += Vec3(rx, ry, up);
+  // Component by component (a Vec3 of scalars added as a packet is stored and reloaded
+  // through memory, a forwarding stall).
+  lo = Vec3(lo.x() - rx, lo.y() - ry, lo.z() - down);
+  hi = Vec3(hi.x() + rx, hi.y() + ry, hi.z() + up);
   const Vec3 c = 0.5 * (lo + hi);
   YawBox box;
-  box.center = pose.pelvis_in_world + Vec3(cy * c.x() - sy * c.y(), sy * c.x() + cy * c.y(), c.z());
+  const Vec3& pelvis = pose.pelvis_in_world;
+  box.center = Vec3(pelvis.x() + (cy * c.x() - sy * c.y()), pelvis.y() + (sy * c.x() + cy * c.y()),
+                    pelvis.z() + c.z());
   box.size = hi - lo;
   box.yaw = pose.yaw;
   return box;

@@ -41,6 +41,15 @@ class Object2dTerm final : public FactorTerm {
 // camera; false when none is.
 bool projected_rect(const YawBox& box, const Camera& camera, Rect2* rect);
 
+// The bounding rectangle (pixels, intrinsics K upper triangular) of the eight corners
+// centre (+-) ax (+-) ay (+-) az, given in the camera frame; false (rect untouched) when a
+// corner is nearer than Camera::kNearM. projected_rect's kernel, two corners per
+// operation; projected_rect_corners_loop is the plain loop it must match bit for bit.
+bool projected_rect_corners(const Vec3& centre, const Vec3& ax, const Vec3& ay, const Vec3& az,
+                            const Mat3& K, Rect2* rect);
+bool projected_rect_corners_loop(const Vec3& centre, const Vec3& ax, const Vec3& ay, const Vec3& az,
+                                 const Mat3& K, Rect2* rect);
+
 // The kRect energy of one detection: 1 - GIoU of the detection with the projected
 // rectangle, cut by `image` (pixels) when given.
 double object_2d_energy(const YawBox& box, const Camera& camera, const Rect2& detection,

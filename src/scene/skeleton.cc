@@ -67,10 +67,14 @@ Joints3 HumanPose::joints_in_world() const {
   cached_sincos(yaw, &s, &c);
   c *= scale;
   s *= scale;
+  // Component by component: `pelvis + Vec3(...)` built the offset in memory with two
+  // 8-byte stores and read it back as one 16-byte load, which cannot be forwarded from
+  // them (a stall per joint: 6 % of a proposal's time).
+  const double px = pelvis_in_world.x(), py = pelvis_in_world.y(), pz = pelvis_in_world.z();
   Joints3 out;
   for (int j = 0; j < kNumJoints; ++j) {
     const Vec3& l = joint_local[j];
-    out[j] = pelvis_in_world + Vec3(c * l.x() - s * l.y(), s * l.x() + c * l.y(), scale * l.z());
+    out[j] = Vec3(px + (c * l.x() - s * l.y()), py + (s * l.x() + c * l.y()), pz + scale * l.z());
   }
   return out;
 }
