@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "geometry/trig.h"
 
@@ -12,6 +13,15 @@ constexpr int kMaxCellsPerSide = 64;
 constexpr double kMinCellM = 0.5;
 // Up to this many entities a neighbour query scans every stored bound instead of the grid.
 constexpr int kScanMaxEntities = 24;
+
+// Two doubles (GCC/Clang vector extensions: lane-wise IEEE compares, SSE2 on x86-64).
+typedef double Pair __attribute__((vector_size(16)));
+typedef long long PairMask __attribute__((vector_size(16)));
+inline Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 
 double parts_overlap(const HumanGeometry& h, const YawBox& box) {
   if (h.top_z <= box.bottom_z() || box.top_z() <= h.bottom_z) return 0.0;
@@ -46,7 +56,10 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
   stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
   if (scan_) {
     cells_.clear();
-    for (int e = 0; e < num_entities_; ++e) stored_bounds_[e] = entity_bounds(view, e);
+    const size_t padded = (num_entities_ + 1) & ~1;
+    for (auto* column : {&scan_x0_, &scan_y0_, &scan_x1_, &scan_y1_}) column->assign(padded, NAN);
+    neighbours_.assign(padded, 0);
+    for (int e = 0; e < num_entities_; ++e) store_bounds(e, entity_bounds(view, e));
     return;
   }
   // Grid over the room (plus a margin); entities outside it land in the border cells,
@@ -70,6 +83,7 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
   cells_.assign(static_cast<size_t>(nx_) * ny_, {});
   for (auto& c : cells_) c.reserve(num_entities_);
   stamp_.assign(num_entities_, 0);
+  neighbours_.assign(num_entities_, 0);
   sweep_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
   sweep_order_.assign(num_entities_, 0);
   query_ = 0;
@@ -101,6 +115,33 @@ void CollisionTerm::cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* 
   *i1 = cell(b.x1, origin_x_, nx_);
   *j0 = cell(b.y0, origin_y_, ny_);
   *j1 = cell(b.y1, origin_y_, ny_);
+}
+
+void CollisionTerm::store_bounds(int e, const Bounds& b) {
+  stored_bounds_[e] = b;
+  scan_x0_[e] = b.x0;
+  scan_y0_[e] = b.y0;
+  scan_x1_[e] = b.x1;
+  scan_y1_[e] = b.y1;
+}
+
+int CollisionTerm::scan_neighbours(const Bounds& b, int e) const {
+  // Two stored bounds per step and no branch on the outcome: whether a bound meets the
+  // query is a coin toss to the branch predictor. The comparisons are those of the
+  // plain test (a NaN meets nothing).
+  const Pair qx0 = {b.x0, b.x0}, qy0 = {b.y0, b.y0}, qx1 = {b.x1, b.x1}, qy1 = {b.y1, b.y1};
+  int* out = neighbours_.data();
+  int n = 0;
+  const int padded = static_cast<int>(scan_x0_.size());
+  for (int o = 0; o < padded; o += 2) {
+    const PairMask meets = (load_pair(&scan_x0_[o]) <= qx1) & (qx0 <= load_pair(&scan_x1_[o])) &
+                           (load_pair(&scan_y0_[o]) <= qy1) & (qy0 <= load_pair(&scan_y1_[o]));
+    out[n] = o;
+    n += (meets[0] != 0) & (o != e);
+    out[n] = o + 1;
+    n += (meets[1] != 0) & (o + 1 != e);
+  }
+  return n;
 }
 
 void CollisionTerm::insert(int e, const Bounds& b) {
@@ -197,6 +238,41 @@ bool CollisionTerm::reads(NodeId node) const {
   return node == kLayoutNode || entity_of(node) >= 0;
 }
 
+int CollisionTerm::find_neighbours(const Bounds& b, int e) const {
+  if (scan_) return scan_neighbours(b, e);
+  if (++query_ == 0) {  // wrapped: reset the stamps so none matches by accident
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    query_ = 1;
+  }
+  if (e >= 0) stamp_[e] = query_;
+  int* out = neighbours_.data();
+  int n = 0;
+  int i0, j0, i1, j1;
+  cell_range(b, &i0, &j0, &i1, &j1);
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      for (int other : cells_[static_cast<size_t>(j) * nx_ + i]) {
+        // Cell-mates whose bounds miss the query's are dropped before the de-duplication
+        // (most of them, with cells as wide as an entity).
+        const Bounds& o = stored_bounds_[other];
+        if (!(o.x0 <= b.x1 && b.x0 <= o.x1 && o.y0 <= b.y1 && b.y0 <= o.y1)) continue;
+        if (stamp_[other] == query_) continue;
+        stamp_[other] = query_;
+        out[n++] = other;
+      }
+    }
+  }
+  // Ascending, as the scan finds them (a handful: insertion sort). A cell's order
+  // depends on which entities moved through it before.
+  for (int k = 1; k < n; ++k) {
+    const int v = out[k];
+    int m = k;
+    for (; m > 0 && out[m - 1] > v; --m) out[m] = out[m - 1];
+    out[m] = v;
+  }
+  return n;
+}
+
 double CollisionTerm::local(const StateView& view, NodeId node) const {
   if (node == kLayoutNode) {
     double sum = 0.0;
@@ -206,45 +282,43 @@ double CollisionTerm::local(const StateView& view, NodeId node) const {
   const int e = entity_of(node);
   if (e < 0) return 0.0;
   double sum = outside_volume(view, e);
-  const Bounds bounds = entity_bounds(view, e);
-  if (scan_) {
-    // A small room: one pass over the stored bounds (contiguous, a few compares each) is
-    // cheaper than walking grid cells, and finds the same overlapping neighbours.
-    for (int other = 0; other < num_entities_; ++other) {
-      const Bounds& o = stored_bounds_[other];
-      if (other != e && o.x0 <= bounds.x1 && bounds.x0 <= o.x1 && o.y0 <= bounds.y1 && bounds.y0 <= o.y1)
-        sum += pair_volume(view, e, other);
-    }
-    return sum;
-  }
-  if (++query_ == 0) {  // wrapped: reset the stamps so none matches by accident
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    query_ = 1;
-  }
-  stamp_[e] = query_;
-  int i0, j0, i1, j1;
-  cell_range(bounds, &i0, &j0, &i1, &j1);
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      for (int other : cells_[static_cast<size_t>(j) * nx_ + i]) {
-        // Cell-mates whose bounds miss the query's are dropped before the de-duplication
-        // and the pair test (most of them, with cells as wide as an entity).
-        const Bounds& o = stored_bounds_[other];
-        if (!(o.x0 <= bounds.x1 && bounds.x0 <= o.x1 && o.y0 <= bounds.y1 && bounds.y0 <= o.y1)) continue;
-        if (stamp_[other] == query_) continue;
-        stamp_[other] = query_;
-        sum += pair_volume(view, e, other);
-      }
-    }
-  }
+  const int n = find_neighbours(entity_bounds(view, e), e);
+  for (int k = 0; k < n; ++k) sum += pair_volume(view, e, neighbours_[k]);
   return sum;
+}
+
+void CollisionTerm::forget_dependents(const SceneState& state, NodeId node, std::uint8_t* fresh,
+                                      int num_nodes) const {
+  auto forget_every_entity = [&] {
+    for (int e = 0; e < num_entities_; ++e) fresh[kFirstObjectNode + e] = 0;
+  };
+  if (node == kLayoutNode) {
+    fresh[kLayoutNode] = 0;
+    forget_every_entity();
+    return;
+  }
+  const int e = entity_of(node);
+  if (e < 0) return;
+  fresh[kLayoutNode] = 0;
+  fresh[node] = 0;
+  // One query for the bounds before and after together (their union: a few entities
+  // more than needed, forgotten needlessly, is harmless).
+  const Bounds a = stored_bounds_[e], b = entity_bounds(StateView(state), e);
+  auto has_nan = [](const Bounds& q) { return q.x0 != q.x0 || q.y0 != q.y0 || q.x1 != q.x1 || q.y1 != q.y1; };
+  if (has_nan(a) || has_nan(b)) {
+    forget_every_entity();
+    return;
+  }
+  const Bounds u{std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+  const int n = find_neighbours(u, e);
+  for (int k = 0; k < n; ++k) fresh[kFirstObjectNode + neighbours_[k]] = 0;
 }
 
 void CollisionTerm::commit(const SceneState& state, NodeId node) {
   const int e = entity_of(node);
   if (e < 0) return;
   if (scan_) {
-    stored_bounds_[e] = entity_bounds(StateView(state), e);
+    store_bounds(e, entity_bounds(StateView(state), e));
     return;
   }
   remove(e);

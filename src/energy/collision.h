@@ -9,8 +9,10 @@
 // local() finds the overlapping neighbours of the moved node through a uniform grid on
 // the floor plane (cells about as wide as the mean entity), so its cost depends on the
 // crowd around the node, not on the number of objects in the room; rooms of a few
-// entities scan the stored bounds instead. value() finds overlapping pairs by sorting
-// the bounds along x (a sweep), not by testing all of them.
+// entities scan the stored bounds instead. Either way it sums the pairs in ascending
+// order of the neighbour, so a value does not depend on the order in which entities
+// entered the grid's cells. value() finds overlapping pairs by sorting the bounds along
+// x (a sweep), not by testing all of them.
 #pragma once
 
 #include <cstdint>
@@ -28,6 +30,11 @@ class CollisionTerm final : public EnergyTerm {
   double local(const StateView& view, NodeId node) const override;
   bool reads(NodeId node) const override;
   void commit(const SceneState& state, NodeId node) override;
+  // The entity itself, the layout (its local() sums every outside volume) and the
+  // entities whose bounds meet the entity's before or after the move; every entity when
+  // the layout moves.
+  void forget_dependents(const SceneState& state, NodeId node, std::uint8_t* fresh,
+                         int num_nodes) const override;
 
   // Overlap volume between entity a and entity b (entities: objects 0..n-1, then
   // humans), 0 when the pair is exempt (containers, interacting pairs, two humans).
@@ -41,6 +48,11 @@ class CollisionTerm final : public EnergyTerm {
   void insert(int entity, const Bounds& b);
   void remove(int entity);
   int entity_of(NodeId node) const;
+  void store_bounds(int entity, const Bounds& b);
+  // Writes into neighbours_, in ascending order, the entities other than `entity` whose
+  // stored bounds meet `b`; returns how many. scan_neighbours is the scan mode's.
+  int find_neighbours(const Bounds& b, int entity) const;
+  int scan_neighbours(const Bounds& b, int entity) const;
 
   const Problem* problem_ = nullptr;
   int num_entities_ = 0;
@@ -51,6 +63,10 @@ class CollisionTerm final : public EnergyTerm {
   int nx_ = 1, ny_ = 1;
   std::vector<std::vector<int>> cells_;      // entity ids per cell, capacity reserved
   std::vector<Bounds> stored_bounds_;        // bounds each entity was inserted with
+  // Scan mode: the stored bounds as columns, padded to an even count with NaN (which
+  // meets nothing), for the scan two entities at a time.
+  std::vector<double> scan_x0_, scan_y0_, scan_x1_, scan_y1_;
+  mutable std::vector<int> neighbours_;
   mutable std::vector<std::uint32_t> stamp_; // de-duplicates neighbours across cells
   mutable std::uint32_t query_ = 0;
   mutable std::vector<Bounds> sweep_bounds_;  // value()'s scratch, sized in bind()

@@ -58,9 +58,12 @@ EnergyModel::EnergyModel(const EnergyWeights& weights, const HoiPriors& priors, 
 void EnergyModel::bind(const Problem& problem, const SceneState& state) {
   for (auto& t : terms_) {
     t->bind(problem, state);
-    if (auto* f = dynamic_cast<FactorTerm*>(t.get())) f->track_state(&state);
+    t->track_state(&state);
   }
   const int n = problem.num_nodes();
+  tracked_ = &state;
+  local_cache_.assign(n, 0.0);
+  local_fresh_.assign(n, 0);
   node_terms_.assign(n, {});
   node_term_count_.assign(n, 0);
   for (NodeId node = 0; node < n; ++node)
@@ -83,17 +86,43 @@ double EnergyModel::total(const StateView& view) const {
 }
 
 double EnergyModel::local(const StateView& view, NodeId node) const {
+  const bool cache = tracked_ && view.shows(*tracked_);
+  if (cache && local_fresh_[node]) return local_cache_[node];
   double sum = 0.0;
   const int count = node_term_count_[node];
   for (int k = 0; k < count; ++k) {
     const int t = node_terms_[node][k];
     sum += weight_of_[t] * terms_[t]->local(view, node);
   }
+  if (cache) {
+    local_cache_[node] = sum;
+    local_fresh_[node] = 1;
+  }
   return sum;
 }
 
 void EnergyModel::commit(const SceneState& state, NodeId node) {
+  // Every term says whose values change, the disabled ones too (cheap, and a term's
+  // reads do not depend on its switch).
+  if (tracked_ == &state)
+    for (auto& t : terms_) t->forget_dependents(state, node, local_fresh_.data(), static_cast<int>(local_fresh_.size()));
+  else
+    std::fill(local_fresh_.begin(), local_fresh_.end(), 0);
   for (auto& t : terms_) t->commit(state, node);
+}
+
+void EnergyModel::commit(const SceneState& state, NodeId node, double local_after) {
+  commit(state, node);
+  if (tracked_ == &state) {
+    local_cache_[node] = local_after;
+    local_fresh_[node] = 1;
+  }
+}
+
+void EnergyModel::commit_all(const SceneState& state) {
+  std::fill(local_fresh_.begin(), local_fresh_.end(), 0);
+  for (NodeId n = 0; n < static_cast<NodeId>(local_fresh_.size()); ++n)
+    for (auto& t : terms_) t->commit(state, n);
 }
 
 }  // namespace holistic

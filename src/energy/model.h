@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "energy/hoi_prior.h"
 #include "energy/object_2d.h"
@@ -57,9 +58,18 @@ class EnergyModel {
   // Weighted total over the enabled terms.
   double total(const StateView& view) const;
   // Weighted sum over enabled terms of the parts that read `node`; the total changes by
-  // local(after) - local(before) when only `node` moves.
+  // local(after) - local(before) when only `node` moves. On a view of the bound state
+  // itself (no node replaced) the value is cached per node until a commit of a node it
+  // depends on: the sampler scores the moved node's current value on every proposal.
   double local(const StateView& view, NodeId node) const;
+  // Tells the terms that `node` of the bound state changed (every change of it must be
+  // told, or the model rebound). With `local_after`, that value is what local() of the
+  // node in `state` now is (the sampler computed it, scoring the accepted proposal):
+  // it is kept instead of computed again.
   void commit(const SceneState& state, NodeId node);
+  void commit(const SceneState& state, NodeId node, double local_after);
+  // Every node of the bound state changed (the whole-scene moves).
+  void commit_all(const SceneState& state);
 
   const EnergyTerm& term(int t) const { return *terms_[t]; }
 
@@ -71,6 +81,10 @@ class EnergyModel {
   // node -> enabled terms reading it, as a fixed array per node.
   std::vector<std::array<std::int8_t, kNumTerms>> node_terms_;
   std::vector<std::int8_t> node_term_count_;
+  // local() of the bound state per node, valid where local_fresh_ is 1.
+  const SceneState* tracked_ = nullptr;
+  mutable std::vector<double> local_cache_;
+  mutable std::vector<std::uint8_t> local_fresh_;
 };
 
 }  // namespace holistic

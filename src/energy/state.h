@@ -174,6 +174,9 @@ class StateView {
   int num_objects() const { return static_cast<int>(base_->objects.size()); }
   int num_humans() const { return static_cast<int>(base_->humans.size()); }
   NodeId moved() const { return moved_; }
+  // True when the view shows `state` itself with no node replaced (what caches of the
+  // bound state's values may answer).
+  bool shows(const SceneState& state) const { return moved_ < 0 && base_ == &state; }
 
  private:
   const SceneState* base_;

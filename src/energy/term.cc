@@ -13,9 +13,7 @@ double FactorTerm::value(const StateView& view) const {
 double FactorTerm::local(const StateView& view, NodeId node) const {
   if (node < 0 || node >= num_nodes_) return 0.0;
   double sum = 0.0;
-  // With no node replaced, the view shows its base state, whose layout it returns by
-  // reference: that identifies the tracked state.
-  if (tracked_ && view.moved() < 0 && &view.layout() == &tracked_->layout) {
+  if (tracked_ && view.shows(*tracked_)) {
     for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) {
       const int f = adjacency_[k];
       if (!fresh_[f]) {
@@ -34,6 +32,13 @@ double FactorTerm::local(const StateView& view, NodeId node) const {
 void FactorTerm::commit(const SceneState&, NodeId node) {
   if (!tracked_ || node < 0 || node >= num_nodes_) return;
   for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) fresh_[adjacency_[k]] = 0;
+}
+
+void FactorTerm::forget_dependents(const SceneState&, NodeId node, std::uint8_t* fresh, int) const {
+  if (node < 0 || node >= num_nodes_) return;
+  for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k)
+    for (const NodeId n : factor_nodes_[adjacency_[k]].n)
+      if (n >= 0 && n < num_nodes_) fresh[n] = 0;
 }
 
 void FactorTerm::track_state(const SceneState* state) {

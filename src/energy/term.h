@@ -7,6 +7,7 @@
 // never allocates in value()/local(); an infeasible state scores +infinity.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,18 @@ class EnergyTerm {
   // Told after a move of `node` was accepted into `state` (terms with spatial indices
   // update them here). Must not allocate.
   virtual void commit(const SceneState& state, NodeId node) {}
+  // Told just before commit(state, node): sets fresh[n] = 0 for every node n (node
+  // itself included) whose local() may differ between the state the term was last told
+  // of and `state`, in which only `node` changed; fresh has num_nodes entries. For
+  // EnergyModel's cache of local() per node. This default forgets every node; terms
+  // that know their parts say less.
+  virtual void forget_dependents(const SceneState& state, NodeId node, std::uint8_t* fresh,
+                                 int num_nodes) const {
+    std::fill(fresh, fresh + num_nodes, std::uint8_t{0});
+  }
+  // The state whose local() values the term may cache until commit() of a node they
+  // read (nullptr: none); clears the cache. EnergyModel::bind tracks its bound state.
+  virtual void track_state(const SceneState* state) {}
 };
 
 // A term made of small factors, each reading at most three nodes (the GTSAM pattern):
@@ -55,9 +68,11 @@ class FactorTerm : public EnergyTerm {
   double local(const StateView& view, NodeId node) const override;
   bool reads(NodeId node) const override;
   void commit(const SceneState& state, NodeId node) override;
+  // The nodes of the factors that read `node`.
+  void forget_dependents(const SceneState& state, NodeId node, std::uint8_t* fresh,
+                         int num_nodes) const override;
   int num_factors() const { return static_cast<int>(factor_nodes_.size()); }
-  // The state whose local() values may be cached (nullptr: none); clears the cache.
-  void track_state(const SceneState* state);
+  void track_state(const SceneState* state) override;
 
  protected:
   // Score of factor f (its index in the order of add_factor calls).

@@ -22,11 +22,6 @@ inline double z_overlap(const YawBox& a, const YawBox& b) {
 
 }  // namespace
 
-// sqrt, not hypot: sizes are far from overflow and hypot is several times slower.
-double YawBox::footprint_radius() const {
-  return 0.5 * std::sqrt(size.x() * size.x() + size.y() * size.y());
-}
-
 std::array<Vec3, 8> YawBox::corners() const {
   double c, s;
   cached_sincos(yaw, &s, &c);
@@ -222,7 +217,34 @@ double intersection_volume(const YawBox& a, const YawBox& b) {
   return dz * footprint_intersection_area(a, b);
 }
 
+namespace {
+
+// True when the footprint of `box` surely lies within [-hx, hx] x [-hy, hy] in the frame
+// of `container`: its centre there, plus a reach that bounds the half extents
+// in_frame_of's rectangle has along both axes (|u| + |v| <= |hx| + |hy| of the box, with
+// a margin of 1e-12 for the rounding of the relative angle's sine and cosine, which may
+// exceed 1 by a few ulps). Needs only the container's (memoised) angle, not the box's:
+// when true, rect_within(in_frame_of(box, container), hx, hy) is true as well.
+inline bool surely_within(const YawBox& box, const YawBox& container, double hx, double hy) {
+  double sa, ca;
+  cached_sincos(container.yaw, &sa, &ca);
+  const double dx = box.center.x() - container.center.x(), dy = box.center.y() - container.center.y();
+  const double reach = (std::abs(0.5 * box.size.x()) + std::abs(0.5 * box.size.y())) * (1.0 + 1e-12);
+  return std::abs(ca * dx + sa * dy) + reach <= hx && std::abs(-sa * dx + ca * dy) + reach <= hy;
+}
+
+}  // namespace
+
 double volume_outside(const YawBox& box, const YawBox& container) {
+  const double hx = 0.5 * std::abs(container.size.x()), hy = 0.5 * std::abs(container.size.y());
+  const bool z_within = box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z();
+  // A box well inside the room (the usual case), decided without turning it into the
+  // room's frame; volume_outside_plain would say 0 as well.
+  if (z_within && surely_within(box, container, hx, hy)) return 0.0;
+  return volume_outside_plain(box, container);
+}
+
+double volume_outside_plain(const YawBox& box, const YawBox& container) {
   const LocalRect r = in_frame_of(box, container);
   const double hx = 0.5 * std::abs(container.size.x()), hy = 0.5 * std::abs(container.size.y());
   const bool z_within = box.bottom_z() >= container.bottom_z() && box.top_z() <= container.top_z();
@@ -234,6 +256,14 @@ double volume_outside(const YawBox& box, const YawBox& container) {
 }
 
 double xy_overlap_ratio(const YawBox& child, const YawBox& parent) {
+  const double child_area = child.size.x() * child.size.y();
+  if (!(child_area > 0.0)) return 0.0;
+  const double hx = 0.5 * std::abs(parent.size.x()), hy = 0.5 * std::abs(parent.size.y());
+  if (surely_within(child, parent, hx, hy)) return 1.0;  // as xy_overlap_ratio_plain says then
+  return xy_overlap_ratio_plain(child, parent);
+}
+
+double xy_overlap_ratio_plain(const YawBox& child, const YawBox& parent) {
   const double child_area = child.size.x() * child.size.y();
   if (!(child_area > 0.0)) return 0.0;
   const LocalRect r = in_frame_of(child, parent);

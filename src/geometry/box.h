@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "geometry/polygon.h"
 #include "geometry/types.h"
@@ -18,7 +19,8 @@ struct YawBox {
   double bottom_z() const { return center.z() - 0.5 * size.z(); }
   double top_z() const { return center.z() + 0.5 * size.z(); }
   // Radius of the smallest vertical cylinder about the centre containing the box.
-  double footprint_radius() const;
+  // (sqrt, not hypot: sizes are far from overflow and hypot is several times slower.)
+  double footprint_radius() const { return 0.5 * std::sqrt(size.x() * size.x() + size.y() * size.y()); }
 
   // The 8 corners in the scene format's order: bottom face first (0..3 counter-clockwise
   // seen from above, starting at local (-sx/2, -sy/2)), then the top face 4..7.
@@ -41,6 +43,11 @@ double volume_outside(const YawBox& box, const YawBox& container);
 
 // area(child ∩ parent) / area(child) in the xy-plane, in [0, 1]; 0 for a flat child.
 double xy_overlap_ratio(const YawBox& child, const YawBox& parent);
+
+// The two above without their shortcut for a box well inside (decided from the outer
+// box's angle alone): the same values bit for bit, kept for the tests that say so.
+double volume_outside_plain(const YawBox& box, const YawBox& container);
+double xy_overlap_ratio_plain(const YawBox& child, const YawBox& parent);
 
 // 3D IoU in [0, 1].
 double iou3d(const YawBox& a, const YawBox& b);

@@ -105,8 +105,9 @@ bool Sampler::step(double temperature, double step_scale) {
 
   const StateView before(*state_);
   const double e0 = model_.local(before, node);
-  const double d_plus = model_.local(StateView(*state_, problem_, node, plus_), node) - e0;
-  const double d_minus = model_.local(StateView(*state_, problem_, node, minus_), node) - e0;
+  const double e_plus = model_.local(StateView(*state_, problem_, node, plus_), node);
+  const double e_minus = model_.local(StateView(*state_, problem_, node, minus_), node);
+  const double d_plus = e_plus - e0, d_minus = e_minus - e0;
   const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
     copy_node_value(problem_, node, dir > 0 ? plus_ : minus_, &twice_);
     apply_move(problem_, move, dir, &twice_);
@@ -121,7 +122,8 @@ bool Sampler::step(double temperature, double step_scale) {
       trace_terms_[t] += model_.term(t).local(after, node) - model_.term(t).local(before, node);
   }
   store_node(chosen, problem_, node, state_);
-  model_.commit(*state_, node);
+  // The accepted value's local energy is the next proposal's e0 for this node.
+  model_.commit(*state_, node, sign > 0 ? e_plus : e_minus);
   const double d = sign > 0 ? d_plus : d_minus;
   energy_ += d;
   ++stats_.accepted;
@@ -192,7 +194,7 @@ bool Sampler::global_step(double temperature, double step_scale) {
   if (sign == 0) return false;
   const SceneState& chosen = sign > 0 ? scratch_plus_ : scratch_minus_;
   scale_scene(chosen, 1.0, state_);
-  for (NodeId n = 0; n < problem_.num_nodes(); ++n) model_.commit(*state_, n);
+  model_.commit_all(*state_);
   energy_ = e0 + (sign > 0 ? d_plus : d_minus);
   if (trace_) trace_terms_ = model_.terms(StateView(*state_));
   ++stats_.accepted;

@@ -61,6 +61,12 @@ Vec3 HumanPose::joint_in_world(int j) const {
 }
 
 Joints3 HumanPose::joints_in_world() const {
+  Joints3 out;
+  joints_in_world(&out);
+  return out;
+}
+
+void HumanPose::joints_in_world(Joints3* out_joints) const {
   // One memoised sincos for all joints: this runs on every proposal that moves a person,
   // and most of those moves keep the yaw.
   double c, s;
@@ -71,12 +77,11 @@ Joints3 HumanPose::joints_in_world() const {
   // 8-byte stores and read it back as one 16-byte load, which cannot be forwarded from
   // them (a stall per joint: 6 % of a proposal's time).
   const double px = pelvis_in_world.x(), py = pelvis_in_world.y(), pz = pelvis_in_world.z();
-  Joints3 out;
+  Joints3& out = *out_joints;
   for (int j = 0; j < kNumJoints; ++j) {
     const Vec3& l = joint_local[j];
     out[j] = Vec3(px + (c * l.x() - s * l.y()), py + (s * l.x() + c * l.y()), pz + scale * l.z());
   }
-  return out;
 }
 
 Vec3 HumanPose::forward() const { return Vec3(std::cos(yaw), std::sin(yaw), 0.0); }

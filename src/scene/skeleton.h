@@ -38,6 +38,7 @@ struct HumanPose {
   Joints3 joint_local = zero_joints();  // metres, person frame, joint_local[kPelvis] = 0
 
   Joints3 joints_in_world() const;
+  void joints_in_world(Joints3* out) const;  // the same, written into *out
   Vec3 joint_in_world(int j) const;
   // The person's forward direction in the world (unit, horizontal).
   Vec3 forward() const;
