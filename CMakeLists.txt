@@ -17,6 +17,10 @@ add_compile_options(-fno-semantic-interposition)
 
 option(HOLISTIC_BUILD_TESTS "Build GoogleTest suites" ON)
 option(HOLISTIC_BUILD_BENCH "Build Google Benchmark binaries" ON)
+set(HOLISTIC_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python package (python/, docs/python.md): ON, OFF, or AUTO (when pybind11 and the Python headers are found)")
+set_property(CACHE HOLISTIC_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -27,11 +31,13 @@ include(cmake/Layer.cmake)
 
 # One library per layer; a layer links only the layers below it.
 foreach(layer src/geometry src/scene src/energy src/inference src/init src/learn
-              src/eval src/render src/synth src/batch apps/holistic)
+              src/eval src/render src/synth src/batch apps/holistic python)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+include(cmake/Install.cmake)
 
 if(HOLISTIC_BUILD_TESTS)
   enable_testing()

@@ -56,3 +56,20 @@ if(TARGET holistic AND TARGET holistic_batch)
   target_compile_definitions(batch_test PRIVATE HOLISTIC_BIN="$<TARGET_FILE:holistic>")
   add_dependencies(batch_test holistic)
 endif()
+
+# `make install` and the CMake package: a consumer built against a temporary prefix.
+if(TARGET holistic)
+  add_test(NAME install_find_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(install_find_package PROPERTIES TIMEOUT 600)
+endif()
+
+# The Python package (python/), when it is built: tests/python_*_test.py with unittest.
+if(TARGET _holistic)
+  foreach(stem python_api python_dask)
+    add_test(NAME ${stem} COMMAND ${HOLISTIC_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${stem}_test.py -v)
+    set_tests_properties(${stem} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${HOLISTIC_PYTHON_DIR};HOLISTIC_BIN=$<TARGET_FILE:holistic>;HOLISTIC_SOURCE_DIR=${PROJECT_SOURCE_DIR};HOLISTIC_SHARED_DIR=${HOLISTIC_SHARED_DIR}")
+  endforeach()
+endif()

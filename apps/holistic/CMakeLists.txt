@@ -1,6 +1,13 @@
 # The dispatcher plus one cmd_<name>.cc per subcommand (each registers itself).
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(holistic main.cc image_module.cc pipeline.cc ${command_sources})
+# What infer, run and batch do to one input (pipeline.h) and the image module's loader:
+# a library of their own, so that the Python binding (python/) runs exactly the tool's code.
+add_library(holistic_pipeline STATIC pipeline.cc image_module.cc)
+target_include_directories(holistic_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(holistic_pipeline PUBLIC holistic_init holistic_batch CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(holistic_pipeline PRIVATE HOLISTIC_VERSION="${PROJECT_VERSION}")
+add_executable(holistic main.cc ${command_sources})
+target_link_libraries(holistic PRIVATE holistic_pipeline)
 # Each command links the layer it drives; targets that do not exist yet are skipped.
 # The render layer (OpenCV, tinygltf) is not among them: it is the image module below,
 # loaded with dlopen by the commands that draw or read pictures (image_module.h).

@@ -73,32 +73,13 @@ int run_batch_command(const BatchArgs& a) {
   }
 
   const BatchJob job = [&](const BatchInput& in, const std::string& output, const std::string& pictures) {
-    BatchJobResult r;
-    try {
-      if (as_run) {
-        ImportArgs import = a.import;  // load_observations fills it per input
-        ImportReport imported;
-        const RunResult result = run_file(in.path, output, &import, init_options, infer_options, &imported);
-        r.warnings = imported.warnings;
-        r.document = scene_to_text(result.scene);
-      } else {
-        if (in.total3d) throw InputError(in.path, "", "a Total3D folder holds no 3D state to infer from; use --route run");
-        r.document = scene_to_text(infer_file(in.path, infer_options).scene);
-      }
-    } catch (const InputError& e) {
-      r.message = e.what();
-      return r;
-    } catch (const std::invalid_argument& e) {  // a non-finite number to write
-      r.message = in.path + ": " + e.what();
-      return r;
-    }
-    if (!options.render) {
-      r.ok = true;  // run_batch writes r.document
-      return r;
-    }
+    BatchJobResult r = batch_document(in, output, as_run, a.import, init_options, infer_options);
+    if (!r.ok) return r;
+    if (!options.render) return r;  // run_batch writes r.document
     try {
       write_text_atomic(output, r.document);
     } catch (const std::runtime_error& e) {
+      r.ok = false;
       r.message = e.what();
       return r;
     }

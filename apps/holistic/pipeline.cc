@@ -11,31 +11,43 @@
 namespace holistic::cli {
 
 bool make_infer_options(const PipelineFlags& f, bool as_run, InferOptions* o, std::string* why) {
-  if (!f.config.empty()) {
-    std::ifstream in(f.config);
-    if (!in) {
-      *why = f.config + ": cannot open the config file";
-      return false;
-    }
+  if (f.config.empty()) return make_infer_options(nullptr, "", f, as_run, o, why);
+  std::ifstream in(f.config);
+  if (!in) {
+    *why = f.config + ": cannot open the config file";
+    return false;
+  }
+  nlohmann::json config;
+  try {
+    config = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    *why = f.config + ": not JSON: " + e.what();
+    return false;
+  }
+  return make_infer_options(&config, f.config, f, as_run, o, why);
+}
+
+bool make_infer_options(const nlohmann::json* config, const std::string& config_name, const PipelineFlags& f,
+                        bool as_run, InferOptions* o, std::string* why) {
+  if (config) {
     try {
-      o->update_from_json(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::parse_error& e) {
-      *why = f.config + ": not JSON: " + e.what();
-      return false;
+      o->update_from_json(*config);
     } catch (const std::runtime_error& e) {
-      *why = f.config + ": " + e.what();
+      *why = config_name + ": " + e.what();
       return false;
     }
   }
-  if (f.seed_given || (as_run && f.config.empty())) o->seed = f.seed;
+  if (f.seed_given || (as_run && !config)) o->seed = f.seed;
   if (f.no_hoi) o->use_hoi = false;
   if (f.no_physics) o->use_physics = false;
   if (!o->validate(why)) {
-    *why = (f.config.empty() ? std::string("options") : f.config) + ": " + *why;
+    *why = (config ? config_name : std::string("options")) + ": " + *why;
     return false;
   }
   return true;
 }
+
+const char* tool_stamp() { return "holistic " HOLISTIC_VERSION; }
 
 InferResult infer_file(const std::string& input, const InferOptions& options) {
   const Scene scene = read_scene_file(input);
@@ -57,6 +69,36 @@ RunResult run_file(const std::string& input, const std::string& output, ImportAr
   result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
   result.initial.meta["tool"] = "holistic " HOLISTIC_VERSION;
   return result;
+}
+
+}  // namespace holistic::cli
+
+namespace holistic::cli {
+
+BatchJobResult batch_document(const BatchInput& in, const std::string& output, bool as_run,
+                              const ImportArgs& import_args, const SceneInitOptions& init_options,
+                              const InferOptions& infer_options) {
+  BatchJobResult r;
+  try {
+    if (as_run) {
+      ImportArgs import = import_args;  // load_observations fills it per input
+      ImportReport imported;
+      const RunResult result = run_file(in.path, output, &import, init_options, infer_options, &imported);
+      r.warnings = imported.warnings;
+      r.document = scene_to_text(result.scene);
+    } else {
+      if (in.total3d) throw InputError(in.path, "", "a Total3D folder holds no 3D state to infer from; use --route run");
+      r.document = scene_to_text(infer_file(in.path, infer_options).scene);
+    }
+  } catch (const InputError& e) {
+    r.message = e.what();
+    return r;
+  } catch (const std::invalid_argument& e) {  // a non-finite number to write
+    r.message = in.path + ": " + e.what();
+    return r;
+  }
+  r.ok = true;
+  return r;
 }
 
 }  // namespace holistic::cli

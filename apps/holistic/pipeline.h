@@ -6,6 +6,9 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "batch/batch.h"
 #include "import_cli.h"
 #include "inference/infer.h"
 #include "init/scene_init.h"
@@ -22,6 +25,10 @@ struct PipelineFlags {
   bool no_hoi = false, no_physics = false;
 };
 bool make_infer_options(const PipelineFlags& flags, bool as_run, InferOptions* options, std::string* why);
+// The same with the config already read (nullptr: none; flags.config is not looked at),
+// named `config_name` in the reasons. The Python binding passes its options dict here.
+bool make_infer_options(const nlohmann::json* config, const std::string& config_name, const PipelineFlags& flags,
+                        bool as_run, InferOptions* options, std::string* why);
 
 // `holistic infer INPUT`: the document read, inferred, stamped with the tool's version.
 // Throws InputError (bad document) and SceneNotReady (nothing to infer from).
@@ -33,5 +40,16 @@ InferResult infer_file(const std::string& input, const InferOptions& options);
 RunResult run_file(const std::string& input, const std::string& output, ImportArgs* import,
                    const SceneInitOptions& init_options, const InferOptions& infer_options,
                    ImportReport* imported);
+
+// One input of `holistic batch` (without --render): the result's text in `document`
+// (not yet written), or the failure. as_run: the run route (`holistic run INPUT`), else
+// infer (a Total3D folder is refused). Used by the batch command and the Python binding's
+// Dask runner, so that both write what the single command writes.
+BatchJobResult batch_document(const BatchInput& input, const std::string& output, bool as_run,
+                              const ImportArgs& import, const SceneInitOptions& init_options,
+                              const InferOptions& infer_options);
+
+// "holistic <version>", the stamp of meta.tool.
+const char* tool_stamp();
 
 }  // namespace holistic::cli

@@ -102,6 +102,15 @@ struct BatchReport {
 // inputs finished so far (skipped ones included) and the total.
 using BatchProgress = std::function<void(int finished, int total, const BatchEntry& entry)>;
 
+// The steps of run_batch, for runners that spread the inputs over other machines (the
+// Python package's Dask runner): OUTDIR created and cleared of what a killed run of
+// these inputs left (temporaries, pictures folders not renamed into place; throws
+// std::runtime_error when OUTDIR cannot be made); whether an input's outputs are all
+// there (it is then skipped unless options.force); summary.json written atomically.
+void prepare_batch_dir(const BatchOptions& options, const std::vector<BatchInput>& inputs);
+bool batch_finished_before(const BatchOptions& options, const std::string& name);
+void write_batch_summary(const BatchReport& report, const BatchOptions& options);
+
 // Runs `job` on every input not already done and writes OUTDIR/summary.json
 // (atomically). Throws std::runtime_error when OUTDIR cannot be created or the summary
 // cannot be written; a job's failure is an entry, never an exception.

@@ -28,12 +28,6 @@ const char* status_name(BatchStatus s) {
   return "failed";
 }
 
-bool finished_before(const BatchOptions& o, const std::string& name) {
-  std::error_code ec;
-  if (!fs::is_regular_file(batch_output_path(o, name), ec)) return false;
-  return !o.render || fs::is_directory(batch_picture_dir(o, name), ec);
-}
-
 // What a killed run leaves: write_text_atomic's temporaries (<name>.json.tmp.*) and a
 // pictures folder not yet renamed into place (<name>.partial). Only ours are touched.
 void remove_leftovers(const BatchOptions& o, const std::vector<BatchInput>& inputs) {
@@ -50,6 +44,28 @@ void remove_leftovers(const BatchOptions& o, const std::vector<BatchInput>& inpu
     if (it != prefixes.begin() && f.rfind(*(it - 1), 0) == 0) fs::remove(e.path(), ec);
   }
 }
+
+}  // namespace
+
+bool batch_finished_before(const BatchOptions& o, const std::string& name) {
+  std::error_code ec;
+  if (!fs::is_regular_file(batch_output_path(o, name), ec)) return false;
+  return !o.render || fs::is_directory(batch_picture_dir(o, name), ec);
+}
+
+void prepare_batch_dir(const BatchOptions& options, const std::vector<BatchInput>& inputs) {
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (!fs::is_directory(options.out_dir, ec))
+    throw std::runtime_error("cannot write " + options.out_dir + ": not a folder" + (ec ? ": " + ec.message() : ""));
+  remove_leftovers(options, inputs);
+}
+
+void write_batch_summary(const BatchReport& report, const BatchOptions& options) {
+  write_text_atomic((fs::path(options.out_dir) / "summary.json").string(), report.to_json(options).dump(2) + "\n");
+}
+
+namespace {
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -82,11 +98,7 @@ BatchReport run_batch(const BatchPlan& plan, const BatchOptions& options, const 
                       const BatchProgress& progress) {
   std::string why;
   if (!options.validate(&why)) throw std::invalid_argument(why);
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (!fs::is_directory(options.out_dir, ec))
-    throw std::runtime_error("cannot write " + options.out_dir + ": not a folder" + (ec ? ": " + ec.message() : ""));
-  remove_leftovers(options, plan.inputs);
+  prepare_batch_dir(options, plan.inputs);
 
   const auto start = Clock::now();
   BatchReport report;
@@ -137,7 +149,7 @@ BatchReport run_batch(const BatchPlan& plan, const BatchOptions& options, const 
       BatchEntry& e = report.entries[i];
       const std::string name = e.input.name;
       std::string document;
-      if (!options.force && finished_before(options, name)) {
+      if (!options.force && batch_finished_before(options, name)) {
         e.status = BatchStatus::kSkipped;
       } else {
         const auto t0 = Clock::now();
@@ -189,7 +201,7 @@ BatchReport run_batch(const BatchPlan& plan, const BatchOptions& options, const 
     report.failed += e.status == BatchStatus::kFailed;
   }
   report.failed += static_cast<int>(report.problems.size());
-  write_text_atomic((fs::path(options.out_dir) / "summary.json").string(), report.to_json(options).dump(2) + "\n");
+  write_batch_summary(report, options);
   return report;
 }
 
