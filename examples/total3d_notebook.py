@@ -47,7 +47,7 @@ result = holistic.run(args.total3d, seed=args.seed, output=os.path.join(args.out
 result.write(os.path.join(args.out, "total3d.json"))  # the bytes `holistic run` writes
 scene = result.scene
 infer_report = result.report["infer"]
-print(f"{len(scene['objects'])} objects, {len(scene['humans'])} people; "
+print(f"{len(scene.get('objects', []))} objects, {len(scene.get('humans', []))} people; "
       f"energy {infer_report['total_before']:.2f} -> {infer_report['total_after']:.2f} "
       f"({infer_report['proposals']} proposals)")
 for w in result.warnings:

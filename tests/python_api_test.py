@@ -249,6 +249,28 @@ class Stages(Temp):
             holistic.render(self.path("none.json"), self.path("pics2"))
 
 
+class Example(Temp):
+    def test_the_notebook_script_runs(self):
+        folder = os.path.join(SHARED, "data", "total3d-demo", "1")
+        if not os.path.isdir(folder):
+            self.skipTest("../shared/data not found (set HOLISTIC_SHARED); skipping the example")
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            self.skipTest("matplotlib is not installed (apt-get install python3-matplotlib); skipping the example")
+        p = subprocess.run([sys.executable, os.path.join(SOURCE, "examples", "total3d_notebook.py"), folder,
+                            "--out", self.dir], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for f in ("total3d_topdown.png", "office_topdown.png", "total3d.json", "office_render/topdown.png"):
+            self.assertTrue(os.path.exists(self.path(f)), f)
+        self.assertIn("iou3d", p.stdout)
+        # The document it wrote is `holistic run`'s.
+        out = self.path("cli.json")
+        self.assertEqual(tool("run", folder, "-o", out)[0], 0)
+        r = holistic.run(folder, output=out)
+        self.assertEqual(slurp(self.path("total3d.json")), r.text.encode())
+
+
 class Arrays(unittest.TestCase):
     def test_corners_round_trip_and_order(self):
         d = holistic.load(SCENE)

@@ -127,7 +127,7 @@ class DaskRunner(unittest.TestCase):
         cli, dask = os.path.join(self.dir, "cli_run"), os.path.join(self.dir, "dask_run")
         self.assertEqual(self.cli_batch(cli, *inputs, "--route", "run").returncode, 2)
         p = subprocess.run([sys.executable, "-m", "holistic.dask", *inputs, "-o", dask, "--route", "run",
-                            "--local", "1", "-q"], capture_output=True, text=True)
+                            "--local", "1", "--threads", "2", "-q"], capture_output=True, text=True)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertEqual(results_of(dask), results_of(cli))
         self.assertEqual(len(results_of(dask)), 3)

@@ -121,7 +121,10 @@ def main(argv=None):
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", help="address of a running scheduler (tcp://host:8786)")
     where.add_argument("--local", type=int, metavar="N",
-                       help="a LocalCluster of N one-thread worker processes (default: one per core)")
+                       help="a LocalCluster of N worker processes (default: one per core)")
+    parser.add_argument("--threads", type=int, default=1, metavar="T",
+                        help="threads per LocalCluster worker (default 1; inference releases the GIL, so a second "
+                             "thread computes while the first waits for its file to reach the disk)")
     parser.add_argument("--seed", type=int, help="random seed of every input (default 1, as infer and run)")
     parser.add_argument("--config", help="JSON file of inference options, as for `holistic infer`")
     parser.add_argument("--force", action="store_true", help="redo inputs whose results are already in OUTDIR")
@@ -132,6 +135,9 @@ def main(argv=None):
         return 0 if e.code == 0 else 2
     if args.local is not None and args.local < 1:
         print("holistic.dask: --local needs at least one worker", file=sys.stderr)
+        return 2
+    if args.threads < 1 or (args.threads != 1 and args.scheduler):
+        print("holistic.dask: --threads is a positive number, for a LocalCluster", file=sys.stderr)
         return 2
     if args.seed is not None and args.seed < 0:
         print("holistic.dask: --seed must be a non-negative integer", file=sys.stderr)
@@ -147,7 +153,7 @@ def main(argv=None):
         if args.scheduler:
             client = Client(args.scheduler)
         else:
-            cluster = LocalCluster(n_workers=args.local or os.cpu_count() or 1, threads_per_worker=1,
+            cluster = LocalCluster(n_workers=args.local or os.cpu_count() or 1, threads_per_worker=args.threads,
                                    processes=True, dashboard_address=None)
             client = Client(cluster)
         try:
