@@ -59,8 +59,12 @@ endif()
 
 # `make install` and the CMake package: a consumer built against a temporary prefix.
 if(TARGET holistic)
+  set(install_python "")
+  if(TARGET _holistic)
+    set(install_python -DPYTHON=${HOLISTIC_PYTHON_EXECUTABLE})
+  endif()
   add_test(NAME install_find_package
-           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} ${install_python}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(install_find_package PROPERTIES TIMEOUT 600)
 endif()

@@ -29,4 +29,22 @@ run(${WORK}/prefix/bin/holistic render ${SOURCE}/examples/demo/truth.json -o ${W
 if(NOT EXISTS ${WORK}/render/topdown.png)
   message(FATAL_ERROR "the installed tool drew no topdown.png")
 endif()
+# The installed Python package, when it is built (-DPYTHON=<interpreter>): it imports
+# from the prefix and finds the installed image module.
+if(PYTHON)
+  set(ENV{PYTHONPATH} ${WORK}/prefix/lib/python3/dist-packages)
+  set(ENV{HOLISTIC_IMAGES_MODULE} "")
+  file(WRITE ${WORK}/check.py
+       "import os\nimport holistic\n"
+       "holistic.render('${SOURCE}/examples/demo/truth.json', '${WORK}/pyrender')\n"
+       "assert os.environ['HOLISTIC_IMAGES_MODULE'].startswith('${WORK}/prefix/lib/')\n"
+       "print(holistic.__file__)\n")
+  run(${PYTHON} ${WORK}/check.py)
+  if(NOT last_output MATCHES "^${WORK}/prefix/lib/python3/dist-packages/holistic/__init__.py")
+    message(FATAL_ERROR "holistic imported from elsewhere: ${last_output}")
+  endif()
+  if(NOT EXISTS ${WORK}/pyrender/topdown.png)
+    message(FATAL_ERROR "the installed Python package drew no topdown.png")
+  endif()
+endif()
 file(REMOVE_RECURSE ${WORK})

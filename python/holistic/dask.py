@@ -84,7 +84,8 @@ def run_dask(inputs, out_dir, *, route="infer", client=None, seed=None, config=N
             entries[i] = {"input": plan["inputs"][i], "status": "failed", "internal": True,
                           "message": f"{plan['inputs'][i]['path']}: internal error: {future.exception()!r}"}
     wall = time.monotonic() - start
-    workers = len(client.scheduler_info().get("workers", {})) or 1
+    # summary.json's "threads": the cluster's worker threads (the batch's -j).
+    workers = sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values()) or 1
     summary = json.loads(_holistic.batch_summary(out_dir, route, workers, wall, entries, plan["problems"]))
     summary["internal_failure"] = any(e.get("internal") for e in entries)  # not in summary.json
     return summary
@@ -92,7 +93,7 @@ def run_dask(inputs, out_dir, *, route="infer", client=None, seed=None, config=N
 
 def _print_table(summary, out_dir):
     c, t = summary["counts"], summary["timings"]
-    print(f"dask: {c['inputs']} inputs -> {out_dir} (route {summary['route']}, {summary['threads']} workers)")
+    print(f"dask: {c['inputs']} inputs -> {out_dir} (route {summary['route']}, {summary['threads']} worker threads)")
     print(f"  {'done':<9} {c['done']:7d}\n  {'skipped':<9} {c['skipped']:7d}   (outputs already there)\n"
           f"  {'failed':<9} {c['failed']:7d}")
     p = t["per_scene_ms"]
