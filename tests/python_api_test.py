@@ -217,6 +217,16 @@ class Stages(Temp):
         i = holistic.init(OBS, seed=5, output=self.path("i.json"))
         self.assertEqual(i.text.encode(), slurp(self.path("i.json")))
         self.assertIn("summary", i.report)
+        # Known camera values, as --pitch --roll --height.
+        self.assertEqual(tool("init", OBS, "-o", self.path("k.json"), "--pitch", "-12", "--roll", "1",
+                              "--height", "1.3")[0], 0)
+        k = holistic.init(OBS, output=self.path("k.json"), pitch_deg=-12, roll_deg=1, height_m=1.3)
+        self.assertEqual(k.text.encode(), slurp(self.path("k.json")))
+        self.assertNotEqual(k.text, holistic.init(OBS, output=self.path("k.json")).text)
+        code, _, err = tool("init", OBS, "-o", self.path("k2.json"), "--pitch", "3")
+        with self.assertRaises(holistic.OptionsError) as c:
+            holistic.init(OBS, pitch_deg=3)
+        self.assertEqual(err, "holistic init: " + str(c.exception) + "\n")
 
     def test_run_on_a_total3d_folder_equals_the_tool(self):
         folder = os.path.join(SHARED, "data", "total3d-demo", "1")

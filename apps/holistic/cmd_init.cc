@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "import_cli.h"
 #include "init/scene_init.h"
+#include "pipeline.h"
 #include "scene/io.h"
 
 #ifndef HOLISTIC_VERSION
@@ -18,32 +19,9 @@ struct InitArgs {
   std::string input, output;
   std::shared_ptr<ImportArgs> import = std::make_shared<ImportArgs>();
   std::uint64_t seed = 1;
-  double pitch_deg = NAN, roll_deg = NAN, height_m = NAN;
-  bool no_refine = false, quiet = false;
+  InitCameraArgs camera;
+  bool quiet = false;
 };
-
-// Known camera values from the command line go into the observations, as if the
-// document had them.
-bool apply_camera_args(const InitArgs& a, Scene* s, SceneInitOptions* o, std::string* why) {
-  if (std::isfinite(a.pitch_deg) || std::isfinite(a.roll_deg)) {
-    if (!std::isfinite(a.pitch_deg) || !std::isfinite(a.roll_deg)) {
-      *why = "--pitch and --roll go together (give both; 0 for a level camera)";
-      return false;
-    }
-    s->camera.cam_from_world = cam_from_world_from_pitch_roll(a.pitch_deg * M_PI / 180, a.roll_deg * M_PI / 180);
-    s->has_rotation = true;
-  }
-  if (std::isfinite(a.height_m)) {
-    if (!(a.height_m > 0)) {
-      *why = "--height must be positive (metres above the floor)";
-      return false;
-    }
-    o->camera.known_height_m = a.height_m;
-  }
-  o->seed = a.seed;
-  if (a.no_refine) o->camera.refine_with_objects = false;
-  return true;
-}
 
 int run_init(const InitArgs& a) {
   Scene obs;
@@ -57,7 +35,8 @@ int run_init(const InitArgs& a) {
   for (const std::string& w : imported.warnings) std::cerr << "warning: " << w << "\n";
   SceneInitOptions options;
   std::string why;
-  if (!apply_camera_args(a, &obs, &options, &why) || !options.validate(&why)) {
+  options.seed = a.seed;
+  if (!apply_camera_args(a.camera, &obs, &options, &why) || !options.validate(&why)) {
     std::cerr << "holistic init: " << why << "\n";
     return kExitBadInput;
   }
@@ -90,10 +69,10 @@ Runner register_init(CLI::App& app) {
       ->required();
   app.add_option("-o,--output", a->output, "Where to write the initialised scene document")->required();
   app.add_option("--seed", a->seed, "Seed handed to the people's step (default 1); init is deterministic");
-  app.add_option("--pitch", a->pitch_deg, "Known camera pitch in degrees (positive looks up); with --roll");
-  app.add_option("--roll", a->roll_deg, "Known camera roll in degrees; with --pitch");
-  app.add_option("--height", a->height_m, "Known camera height above the floor in metres");
-  app.add_flag("--no-refine-camera", a->no_refine, "Skip the camera's second pass from the placed objects");
+  app.add_option("--pitch", a->camera.pitch_deg, "Known camera pitch in degrees (positive looks up); with --roll");
+  app.add_option("--roll", a->camera.roll_deg, "Known camera roll in degrees; with --pitch");
+  app.add_option("--height", a->camera.height_m, "Known camera height above the floor in metres");
+  app.add_flag("--no-refine-camera", a->camera.no_refine, "Skip the camera's second pass from the placed objects");
   add_import_options(app, a->import);
   app.add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   app.footer(

@@ -47,6 +47,26 @@ bool make_infer_options(const nlohmann::json* config, const std::string& config_
   return true;
 }
 
+bool apply_camera_args(const InitCameraArgs& a, Scene* s, SceneInitOptions* o, std::string* why) {
+  if (std::isfinite(a.pitch_deg) || std::isfinite(a.roll_deg)) {
+    if (!std::isfinite(a.pitch_deg) || !std::isfinite(a.roll_deg)) {
+      *why = "--pitch and --roll go together (give both; 0 for a level camera)";
+      return false;
+    }
+    s->camera.cam_from_world = cam_from_world_from_pitch_roll(a.pitch_deg * M_PI / 180, a.roll_deg * M_PI / 180);
+    s->has_rotation = true;
+  }
+  if (std::isfinite(a.height_m)) {
+    if (!(a.height_m > 0)) {
+      *why = "--height must be positive (metres above the floor)";
+      return false;
+    }
+    o->camera.known_height_m = a.height_m;
+  }
+  if (a.no_refine) o->camera.refine_with_objects = false;
+  return true;
+}
+
 const char* tool_stamp() { return "holistic " HOLISTIC_VERSION; }
 
 InferResult infer_file(const std::string& input, const InferOptions& options) {

@@ -2,6 +2,7 @@
 // so that a batch's result is the single command's, byte for byte.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -40,6 +41,15 @@ InferResult infer_file(const std::string& input, const InferOptions& options);
 RunResult run_file(const std::string& input, const std::string& output, ImportArgs* import,
                    const SceneInitOptions& init_options, const InferOptions& infer_options,
                    ImportReport* imported);
+
+// `holistic init`'s known camera values (--pitch, --roll in degrees, --height in metres
+// above the floor, --no-refine-camera; NaN: not given), put into the observations as if
+// the document had them. False with the reason.
+struct InitCameraArgs {
+  double pitch_deg = NAN, roll_deg = NAN, height_m = NAN;
+  bool no_refine = false;
+};
+bool apply_camera_args(const InitCameraArgs& args, Scene* observations, SceneInitOptions* options, std::string* why);
 
 // One input of `holistic batch` (without --render): the result's text in `document`
 // (not yet written), or the failure. as_run: the run route (`holistic run INPUT`), else

@@ -220,17 +220,20 @@ def infer(scene, options=None, *, seed=None, trace=False, **kwargs):
     return Result(text, _json.loads(report), trace=csv)
 
 
-def init(observations, *, seed=None, output=None, import_options=None):
+def init(observations, *, seed=None, output=None, import_options=None, pitch_deg=None, roll_deg=None,
+         height_m=None, refine_camera=True):
     """`holistic init`: camera, layout, objects, poses and actions from the 2D
     observations. `observations` is a scene or any input `holistic run` takes (a
     Total3D folder, a detections / OpenPose / COCO / SUN RGB-D label file) given by path;
     import_options as the flags of `holistic import` without dashes ({'K': path,
     'fov': 60, 'size': '640x480', 'min_score': 0.3, ...}). `output`: where the result
     will be written, so that image.path is relative to its folder (default: the current
-    folder). Returns a Result."""
+    folder). Known camera values as `holistic init`'s --pitch and --roll (degrees,
+    together), --height (metres above the floor) and --no-refine-camera
+    (refine_camera=False). Returns a Result."""
     text, report, warnings = _holistic.init(
         _source(observations), _os.fspath(output or "result.json"),
-        _options(import_options, {}, "import_options"), seed)
+        _options(import_options, {}, "import_options"), seed, pitch_deg, roll_deg, height_m, bool(refine_camera))
     return Result(text, _json.loads(report), warnings)
 
 

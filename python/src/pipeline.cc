@@ -135,17 +135,24 @@ Scene observations(const Source& source, const std::string& output, ImportArgs* 
 
 // Returns (document text, report JSON text, import warnings).
 py::tuple init_binding(const Source& source, const std::string& output, const std::string& import_text,
-                       std::optional<std::uint64_t> seed) {
+                       std::optional<std::uint64_t> seed, std::optional<double> pitch_deg,
+                       std::optional<double> roll_deg, std::optional<double> height_m, bool refine_camera) {
   ImportArgs import = import_args(import_text);
   SceneInitOptions options;
   options.seed = seed.value_or(1);
-  std::string why;
-  if (!options.validate(&why)) throw OptionsError(why);
+  InitCameraArgs camera;
+  camera.pitch_deg = pitch_deg.value_or(NAN);
+  camera.roll_deg = roll_deg.value_or(NAN);
+  camera.height_m = height_m.value_or(NAN);
+  camera.no_refine = !refine_camera;
   std::string text, report;
   ImportReport imported;
   {
     py::gil_scoped_release release;
-    const Scene obs = observations(source, output, &import, &imported);
+    Scene obs = observations(source, output, &import, &imported);
+    std::string why;
+    // As `holistic init`: the observations are read first, then the camera values go in.
+    if (!apply_camera_args(camera, &obs, &options, &why) || !options.validate(&why)) throw OptionsError(why);
     InitResult r = init_scene(obs, options);
     r.scene.meta["tool"] = tool_stamp();
     text = scene_to_text(r.scene);
@@ -227,7 +234,8 @@ py::dict render_binding(const std::string& scene_path, const std::string& out_di
 void register_pipeline(py::module_& m) {
   m.attr("TOOL") = tool_stamp();
   m.def("infer", &infer_binding, py::arg("source"), py::arg("options"), py::arg("seed"), py::arg("trace"));
-  m.def("init", &init_binding, py::arg("source"), py::arg("output"), py::arg("import_options"), py::arg("seed"));
+  m.def("init", &init_binding, py::arg("source"), py::arg("output"), py::arg("import_options"), py::arg("seed"),
+        py::arg("pitch_deg"), py::arg("roll_deg"), py::arg("height_m"), py::arg("refine_camera"));
   m.def("run", &run_binding, py::arg("source"), py::arg("output"), py::arg("options"), py::arg("seed"),
         py::arg("import_options"), py::arg("trace"));
   m.def("evaluate", &evaluate_binding, py::arg("pred"), py::arg("truth"), py::arg("options"));
