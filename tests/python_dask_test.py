@@ -135,6 +135,17 @@ class DaskRunner(unittest.TestCase):
         self.assertIn("/camera/K", summary_of(dask)["failures"][0]["message"])
         self.assertIn(summary_of(dask)["failures"][0]["message"], p.stderr)
 
+    def test_command_with_a_running_scheduler(self):
+        inputs = [os.path.join(s, "init.json") for s in self.scenes[:3]]
+        cli, dask = os.path.join(self.dir, "cli_sched"), os.path.join(self.dir, "dask_sched")
+        self.assertEqual(self.cli_batch(cli, *inputs, "--seed", "4").returncode, 0)
+        p = subprocess.run([sys.executable, "-m", "holistic.dask", *inputs, "-o", dask, "--seed", "4",
+                            "--scheduler", self.cluster.scheduler_address], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(results_of(dask), results_of(cli))
+        self.assertIn("3 inputs", p.stdout)  # the summary table
+        self.assertEqual(summary_of(dask)["threads"], 2)  # the cluster's two worker threads
+
     def test_command_help_and_usage(self):
         p = subprocess.run([sys.executable, "-m", "holistic.dask", "--help"], capture_output=True, text=True)
         self.assertEqual(p.returncode, 0)
