@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "pipeline.h"
 #include "scene/io.h"
 
 namespace holistic::cli {
@@ -16,21 +17,7 @@ Runner register_validate(CLI::App& app) {
              "<file>: <JSON path>: <reason>, and exits 2.");
   return [path]() {
     try {
-      const Scene s = read_scene_file(*path);
-      int with_box = 0, with_bbox = 0, with_pose = 0, with_kp = 0;
-      for (const auto& o : s.objects) {
-        with_box += o.box3d.has_value();
-        with_bbox += o.bbox2d.has_value();
-      }
-      for (const auto& h : s.humans) {
-        with_pose += h.pose.has_value();
-        with_kp += h.keypoint_layout.has_value();
-      }
-      std::cout << *path << ": valid holistic-scene/1: " << s.objects.size() << " objects ("
-                << with_bbox << " with bbox2d, " << with_box << " with box3d), " << s.humans.size()
-                << " humans (" << with_kp << " with keypoints2d, " << with_pose
-                << " with joints3d), layout " << (s.layout ? "present" : "absent") << ", "
-                << s.support.size() << " support and " << s.hoi.size() << " hoi relations\n";
+      std::cout << validate_summary(*path, read_scene_file(*path)) << "\n";
       return kExitOk;
     } catch (const InputError& e) {
       std::cerr << "holistic validate: " << e.what() << "\n";

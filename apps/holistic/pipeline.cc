@@ -67,6 +67,23 @@ bool apply_camera_args(const InitCameraArgs& a, Scene* s, SceneInitOptions* o, s
   return true;
 }
 
+std::string validate_summary(const std::string& label, const Scene& s) {
+  int with_box = 0, with_bbox = 0, with_pose = 0, with_kp = 0;
+  for (const auto& o : s.objects) {
+    with_box += o.box3d.has_value();
+    with_bbox += o.bbox2d.has_value();
+  }
+  for (const auto& h : s.humans) {
+    with_pose += h.pose.has_value();
+    with_kp += h.keypoint_layout.has_value();
+  }
+  return label + ": valid holistic-scene/1: " + std::to_string(s.objects.size()) + " objects (" +
+         std::to_string(with_bbox) + " with bbox2d, " + std::to_string(with_box) + " with box3d), " +
+         std::to_string(s.humans.size()) + " humans (" + std::to_string(with_kp) + " with keypoints2d, " +
+         std::to_string(with_pose) + " with joints3d), layout " + (s.layout ? "present" : "absent") + ", " +
+         std::to_string(s.support.size()) + " support and " + std::to_string(s.hoi.size()) + " hoi relations";
+}
+
 const char* tool_stamp() { return "holistic " HOLISTIC_VERSION; }
 
 InferResult infer_file(const std::string& input, const InferOptions& options) {

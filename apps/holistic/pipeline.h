@@ -59,6 +59,10 @@ BatchJobResult batch_document(const BatchInput& input, const std::string& output
                               const ImportArgs& import, const SceneInitOptions& init_options,
                               const InferOptions& infer_options);
 
+// `holistic validate`'s line for a document that read cleanly: "<label>: valid
+// holistic-scene/1: N objects (...), M humans (...), layout ..., relations".
+std::string validate_summary(const std::string& label, const Scene& scene);
+
 // "holistic <version>", the stamp of meta.tool.
 const char* tool_stamp();
 

@@ -4,6 +4,7 @@
 #include "binding.h"
 #include "geometry/box.h"
 #include "geometry/camera.h"
+#include "pipeline.h"
 #include "scene/io.h"
 
 namespace holistic::python {
@@ -48,14 +49,6 @@ py::dict validate(const Source& source) {
     with_pose += h.pose.has_value();
     with_kp += h.keypoint_layout.has_value();
   }
-  // The line `holistic validate` prints, word for word.
-  const std::string line = source.label() + ": valid holistic-scene/1: " + std::to_string(s.objects.size()) +
-                           " objects (" + std::to_string(with_bbox) + " with bbox2d, " + std::to_string(with_box) +
-                           " with box3d), " + std::to_string(s.humans.size()) + " humans (" +
-                           std::to_string(with_kp) + " with keypoints2d, " + std::to_string(with_pose) +
-                           " with joints3d), layout " + (s.layout ? "present" : "absent") + ", " +
-                           std::to_string(s.support.size()) + " support and " + std::to_string(s.hoi.size()) +
-                           " hoi relations";
   py::dict d;
   d["format"] = kSceneFormat;
   d["objects"] = s.objects.size();
@@ -67,7 +60,7 @@ py::dict validate(const Source& source) {
   d["layout"] = s.layout.has_value();
   d["support"] = s.support.size();
   d["hoi"] = s.hoi.size();
-  d["summary"] = line;
+  d["summary"] = cli::validate_summary(source.label(), s);  // the line `holistic validate` prints
   return d;
 }
 
