@@ -32,8 +32,13 @@ endif()
 
 set(HOLISTIC_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 set(HOLISTIC_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the interpreter the package is built for")
-pybind11_add_module(_holistic MODULE src/module.cc src/scene.cc src/pipeline.cc src/batch.cc)
+# NO_EXTRAS: no link-time optimisation; the code that matters is in the static layer
+# libraries, compiled without it, and LTO only lengthened the link.
+pybind11_add_module(_holistic MODULE NO_EXTRAS src/module.cc src/scene.cc src/pipeline.cc src/batch.cc)
 target_link_libraries(_holistic PRIVATE holistic_pipeline holistic_eval)
+# The layers' symbols stay the module's own (as in the image module), so nothing else
+# loaded into the interpreter binds to them or they to it.
+target_link_options(_holistic PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(_holistic PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HOLISTIC_PYTHON_DIR}/holistic)
 
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/holistic/*.py)
