@@ -67,16 +67,23 @@ bool apply_camera_args(const InitCameraArgs& a, Scene* s, SceneInitOptions* o, s
   return true;
 }
 
-std::string validate_summary(const std::string& label, const Scene& s) {
-  int with_box = 0, with_bbox = 0, with_pose = 0, with_kp = 0;
+SceneCounts count_contents(const Scene& s) {
+  SceneCounts c;
   for (const auto& o : s.objects) {
-    with_box += o.box3d.has_value();
-    with_bbox += o.bbox2d.has_value();
+    c.objects_with_box3d += o.box3d.has_value();
+    c.objects_with_bbox2d += o.bbox2d.has_value();
   }
   for (const auto& h : s.humans) {
-    with_pose += h.pose.has_value();
-    with_kp += h.keypoint_layout.has_value();
+    c.humans_with_joints3d += h.pose.has_value();
+    c.humans_with_keypoints2d += h.keypoint_layout.has_value();
   }
+  return c;
+}
+
+std::string validate_summary(const std::string& label, const Scene& s) {
+  const SceneCounts c = count_contents(s);
+  const int with_box = c.objects_with_box3d, with_bbox = c.objects_with_bbox2d;
+  const int with_pose = c.humans_with_joints3d, with_kp = c.humans_with_keypoints2d;
   return label + ": valid holistic-scene/1: " + std::to_string(s.objects.size()) + " objects (" +
          std::to_string(with_bbox) + " with bbox2d, " + std::to_string(with_box) + " with box3d), " +
          std::to_string(s.humans.size()) + " humans (" + std::to_string(with_kp) + " with keypoints2d, " +

@@ -61,6 +61,11 @@ BatchJobResult batch_document(const BatchInput& input, const std::string& output
 
 // `holistic validate`'s line for a document that read cleanly: "<label>: valid
 // holistic-scene/1: N objects (...), M humans (...), layout ..., relations".
+// What a document holds, as `holistic validate` counts it.
+struct SceneCounts {
+  int objects_with_box3d = 0, objects_with_bbox2d = 0, humans_with_joints3d = 0, humans_with_keypoints2d = 0;
+};
+SceneCounts count_contents(const Scene& scene);
 std::string validate_summary(const std::string& label, const Scene& scene);
 
 // "holistic <version>", the stamp of meta.tool.

@@ -40,15 +40,9 @@ py::dict validate(const Source& source) {
     py::gil_scoped_release release;
     s = load_scene(source);
   }
-  int with_box = 0, with_bbox = 0, with_pose = 0, with_kp = 0;
-  for (const auto& o : s.objects) {
-    with_box += o.box3d.has_value();
-    with_bbox += o.bbox2d.has_value();
-  }
-  for (const auto& h : s.humans) {
-    with_pose += h.pose.has_value();
-    with_kp += h.keypoint_layout.has_value();
-  }
+  const cli::SceneCounts c = cli::count_contents(s);
+  const int with_box = c.objects_with_box3d, with_bbox = c.objects_with_bbox2d;
+  const int with_pose = c.humans_with_joints3d, with_kp = c.humans_with_keypoints2d;
   py::dict d;
   d["format"] = kSceneFormat;
   d["objects"] = s.objects.size();
