@@ -17,6 +17,29 @@ add_compile_options(-fno-semantic-interposition)
 
 option(HOLISTIC_BUILD_TESTS "Build GoogleTest suites" ON)
 option(HOLISTIC_BUILD_BENCH "Build Google Benchmark binaries" ON)
+# libFuzzer targets for every reader (fuzz/, `make fuzz`, docs/reliability.md): clang only;
+# everything is compiled with the fuzzer's coverage and ASan + UBSan.
+option(HOLISTIC_FUZZ "Build the libFuzzer targets (clang)" OFF)
+# ASan + UBSan or TSan over the whole build (`make sanitize`, docs/reliability.md).
+set(HOLISTIC_SANITIZE "" CACHE STRING "address (ASan + UBSan), thread (TSan) or empty")
+
+if(HOLISTIC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HOLISTIC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(HOLISTIC_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(HOLISTIC_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT HOLISTIC_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "HOLISTIC_SANITIZE must be address, thread or empty")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -25,13 +48,19 @@ find_package(CLI11 REQUIRED)
 include(cmake/EmbedData.cmake)
 include(cmake/Layer.cmake)
 
-# One library per layer; a layer links only the layers below it.
-foreach(layer src/geometry src/scene src/energy src/inference src/init src/learn
-              src/eval src/render src/synth src/batch apps/holistic)
+# One library per layer; a layer links only the layers below it. A fuzz build needs
+# only the layers the readers live in (fuzz/CMakeLists.txt).
+set(layers src/geometry src/scene src/energy src/inference src/init src/learn
+           src/eval src/render src/synth src/batch apps/holistic)
+if(HOLISTIC_FUZZ)
+  set(layers src/geometry src/scene)
+endif()
+foreach(layer ${layers})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
+add_subdirectory(fuzz)
 
 if(HOLISTIC_BUILD_TESTS)
   enable_testing()

@@ -1,11 +1,17 @@
 # Quick start:  make demo   (installs dependencies, builds, runs the pipeline on the
 #                            bundled example, writes outputs to out/demo)
 #               make test   (builds and runs every test)
+# Also:         make web-deps  (npm packages of web/ and chromium, for the web tests)
+#               make fuzz      (libFuzzer targets, FUZZ_SECONDS each; docs/reliability.md)
+#               make sanitize  (the suite under ASan + UBSan, the threaded parts under TSan)
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+CLANGXX ?= clang++
 
-.PHONY: all deps configure build test bench demo clean
+.PHONY: all deps web-deps configure build test bench demo fuzz fuzz-build sanitize clean
 
 all: build
 
@@ -27,6 +33,27 @@ bench: build
 
 demo: build
 	@scripts/demo $(BUILD)
+
+web-deps:
+	@scripts/install-web-deps all
+
+# Every reader's libFuzzer target, one after the other, single process, FUZZ_SECONDS each
+# (statistics appended to $(FUZZ_BUILD)/fuzz-stats.tsv).
+fuzz-build:
+	@command -v $(CLANGXX) >/dev/null || { echo "make fuzz needs clang (apt-get install clang)"; exit 1; }
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=$(CLANGXX) -DHOLISTIC_FUZZ=ON \
+	  -DHOLISTIC_BUILD_TESTS=OFF -DHOLISTIC_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=Debug \
+	  "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" $(CMAKE_FLAGS) > $(FUZZ_BUILD).configure.log 2>&1 || \
+	  { cat $(FUZZ_BUILD).configure.log; exit 1; }
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target holistic_fuzzers
+
+fuzz: fuzz-build
+	@scripts/run-fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# ASan + UBSan over the whole suite (build-asan), then TSan over the threaded parts
+# (build-tsan: batch and bench); scripts/sanitize says which tests and why.
+sanitize:
+	@scripts/sanitize
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log out

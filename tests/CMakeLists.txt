@@ -56,3 +56,10 @@ if(TARGET holistic AND TARGET holistic_batch)
   target_compile_definitions(batch_test PRIVATE HOLISTIC_BIN="$<TARGET_FILE:holistic>")
   add_dependencies(batch_test holistic)
 endif()
+
+# The fuzz targets' readers on the kept seeds and regression inputs (fuzz/, docs/reliability.md).
+if(TARGET holistic_fuzz_targets)
+  add_executable(fuzz_test fuzz_test.cc)
+  target_link_libraries(fuzz_test PRIVATE holistic_fuzz_targets holistic_test_support GTest::gtest_main)
+  gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60)
+endif()

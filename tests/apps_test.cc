@@ -2,12 +2,15 @@
 // atomic output, determinism across runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -113,6 +116,98 @@ TEST(Cli, BadInputNamesFileAndPathAndWritesNothing) {
   // An output folder that does not exist: exit 2, nothing written.
   const Result nowhere = run("infer " + demo() + " -o " + (dir / "no/such/dir/out.json").string());
   EXPECT_EQ(nowhere.code, 2) << nowhere.out;
+  fs::remove_all(dir);
+}
+
+// Every bad option in a --config file: exit 2, the message naming the file and the
+// option's JSON path; nothing written. Also for run and bench, which read configs too.
+TEST(Cli, BadConfigOptionsExitTwoWithTheirJsonPath) {
+  const fs::path dir = temp_dir();
+  const fs::path cfg = dir / "cfg.json", out = dir / "out.json";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"phase1": {"iterations": 1e12}})", "/phase1/iterations"},
+      {R"({"phase1": {"iterations": 10.7}})", "/phase1/iterations"},
+      {R"({"phase3": {"iterations": -5}})", "/phase3/iterations"},
+      {R"({"support_reselect_every": 20000000})", "/support_reselect_every"},
+      {R"({"seed": 1, "seed": 2})", "/seed"},
+      {R"({"seed": -3})", "/seed"},
+      {R"({"weights": {"hoi": -1}})", "/weights/hoi"},
+      {R"({"weights": {"hoi": "1"}})", "/weights/hoi"},
+  };
+  for (const auto& [text, path] : cases) {
+    std::ofstream(cfg) << text;
+    for (const char* command : {"infer", "run"}) {
+      const Result r = run(std::string(command) + " " + demo() + " -o " + out.string() + " --config " + cfg.string());
+      EXPECT_EQ(r.code, 2) << command << " " << text << "\n" << r.out;
+      EXPECT_NE(r.out.find("cfg.json: " + path + ": "), std::string::npos) << command << " " << text << "\n" << r.out;
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
+  std::ofstream(cfg) << R"({"phase1": {"iterations": 10.7}})";
+  const Result b = run("bench --count 1 --config " + cfg.string());
+  EXPECT_EQ(b.code, 2) << b.out;
+  EXPECT_NE(b.out.find("/phase1/iterations"), std::string::npos) << b.out;
+  // 10.0 is a whole number.
+  std::ofstream(cfg) << R"({"phase1": {"iterations": 10.0}, "phase3": {"iterations": 10}, "phase4": {"iterations": 0}})";
+  const Result ok = run("infer " + demo() + " -o " + out.string() + " -q --config " + cfg.string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  fs::remove_all(dir);
+}
+
+// Inputs built to exhaust the reader: refused with exit 2 (the issue measured a crash and
+// a run that did not end).
+TEST(Cli, DeepConfigAndHugeDocumentAreRefused) {
+  const fs::path dir = temp_dir();
+  const fs::path cfg = dir / "deep.json", out = dir / "out.json";
+  {
+    std::ofstream f(cfg);
+    for (int i = 0; i < 100000; ++i) f << "{\"a\": ";
+    f << "1" << std::string(100000, '}');
+  }
+  const Result deep = run("infer " + demo() + " -o " + out.string() + " --config " + cfg.string());
+  EXPECT_EQ(deep.code, 2) << deep.out.substr(0, 500);
+  EXPECT_NE(deep.out.find("deep.json"), std::string::npos);
+  EXPECT_NE(deep.out.find("nested deeper than 64"), std::string::npos) << deep.out.substr(0, 500);
+
+  nlohmann::json doc = nlohmann::json::parse(slurp(demo()));
+  nlohmann::json one = doc["objects"][0];
+  nlohmann::json objects = nlohmann::json::array();
+  for (int i = 0; i < 200000; ++i) {
+    one["id"] = "x" + std::to_string(i);
+    objects.push_back(one);
+  }
+  doc["objects"] = objects;
+  doc.erase("relations");
+  const fs::path big = dir / "big.json";
+  std::ofstream(big) << doc.dump();
+  const Result huge = run("infer " + big.string() + " -o " + out.string());
+  EXPECT_EQ(huge.code, 2) << huge.out.substr(0, 500);
+  EXPECT_NE(huge.out.find("big.json: /objects: "), std::string::npos) << huge.out.substr(0, 500);
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+// A run that fails to write leaves a trace file from before as it was (and writes no
+// output): both files are written as one step.
+TEST(Cli, FailedWriteKeepsAnEarlierTrace) {
+  const fs::path dir = temp_dir();
+  const fs::path trace = dir / "trace.csv";
+  std::ofstream(trace) << "earlier trace\n";
+  const fs::path nowhere = dir / "no/such/dir/out.json";
+  const Result r = run("infer " + demo() + " -o " + nowhere.string() + " --trace " + trace.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(slurp(trace), "earlier trace\n");
+  const Result rr = run("run " + demo() + " -o " + nowhere.string() + " --trace " + trace.string());
+  EXPECT_EQ(rr.code, 2) << rr.out;
+  EXPECT_EQ(slurp(trace), "earlier trace\n");
+  // And a successful run replaces it.
+  const Result ok = run("infer " + demo() + " -o " + (dir / "out.json").string() + " -q --trace " + trace.string());
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(slurp(trace), "earlier trace\n");
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"out.json", "trace.csv"}));
   fs::remove_all(dir);
 }
 

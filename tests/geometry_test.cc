@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include "alloc_counter.h"
 #include "geometry/box.h"
@@ -413,4 +415,30 @@ TEST(Performance, NoHeapAllocationInHotRoutines) {
 }
 
 }  // namespace
+// Past its capacity a polygon refuses a vertex loudly instead of dropping it (which
+// would silently shrink an area); the hull refuses more points than a polygon holds.
+TEST(Polygon, CapacityIsAnErrorNotASilentDrop) {
+  ConvexPolygon p;
+  for (int i = 0; i < ConvexPolygon::kMaxVertices; ++i) p.push(Vec2(std::cos(i * 0.19), std::sin(i * 0.19)));
+  EXPECT_EQ(p.n, ConvexPolygon::kMaxVertices);
+  EXPECT_THROW(p.push(Vec2(0, 0)), std::length_error);
+  EXPECT_EQ(p.n, ConvexPolygon::kMaxVertices);
+  std::vector<Vec2> circle;
+  for (int i = 0; i < 33; ++i) circle.push_back(Vec2(std::cos(i * 0.19), std::sin(i * 0.19)));
+  ConvexPolygon hull;
+  EXPECT_NO_THROW(convex_hull(circle.data(), 32, &hull));
+  EXPECT_EQ(hull.n, 32);
+  EXPECT_THROW(convex_hull(circle.data(), 33, &hull), std::length_error);
+  // Two 20-gons (about the most a projected box makes) intersect within the capacity.
+  ConvexPolygon a, b;
+  for (int i = 0; i < 20; ++i) {
+    const double t = 2 * M_PI * i / 20;
+    a.push(Vec2(std::cos(t), std::sin(t)));
+    b.push(Vec2(0.3 + std::cos(t + 0.1), std::sin(t + 0.1)));
+  }
+  ConvexPolygon out;
+  EXPECT_NO_THROW(clip_convex(a, b, &out));
+  EXPECT_GT(polygon_area(out), 0.0);
+}
+
 }  // namespace holistic

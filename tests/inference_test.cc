@@ -360,4 +360,87 @@ TEST(Options, ValidateAndConfigFiles) {
 }
 
 }  // namespace
+// Counts in a config are whole numbers within the documented bound; each violation is an
+// InputError naming the file and the option's JSON path.
+InputError config_error(const std::string& text) {
+  InferOptions o;
+  try {
+    o.update_from_config_text(text, "cfg.json");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return InputError("", "", "");
+}
+
+TEST(Options, ConfigCountsAreWholeAndBounded) {
+  InferOptions o;
+  o.update_from_config_text(R"({"phase1": {"iterations": 10.0}, "support_reselect_every": 0, "seed": 7.0})", "cfg.json");
+  EXPECT_EQ(o.phase1.iterations, 10);
+  EXPECT_EQ(o.support_reselect_every, 0);
+  EXPECT_EQ(o.seed, 7u);
+  o.update_from_config_text(R"({"phase4": {"iterations": 10000000}})", "cfg.json");
+  EXPECT_EQ(o.phase4.iterations, kMaxIterations);
+
+  InputError e = config_error(R"({"phase1": {"iterations": 10.7}})");
+  EXPECT_EQ(e.file(), "cfg.json");
+  EXPECT_EQ(e.json_path(), "/phase1/iterations");
+  EXPECT_NE(e.reason().find("whole number"), std::string::npos) << e.what();
+  e = config_error(R"({"phase1": {"iterations": 1e12}})");
+  EXPECT_EQ(e.json_path(), "/phase1/iterations");
+  EXPECT_NE(e.reason().find("at most 10000000"), std::string::npos) << e.what();
+  e = config_error(R"({"phase3": {"iterations": 10000001}})");
+  EXPECT_EQ(e.json_path(), "/phase3/iterations");
+  e = config_error(R"({"phase3": {"iterations": 18446744073709551615}})");
+  EXPECT_EQ(e.json_path(), "/phase3/iterations");
+  e = config_error(R"({"phase4": {"iterations": -5}})");
+  EXPECT_EQ(e.json_path(), "/phase4/iterations");
+  EXPECT_NE(e.reason().find(">= 0"), std::string::npos) << e.what();
+  e = config_error(R"({"support_reselect_every": -1.0})");
+  EXPECT_EQ(e.json_path(), "/support_reselect_every");
+  e = config_error(R"({"phase1": {"iterations": "8000"}})");
+  EXPECT_EQ(e.json_path(), "/phase1/iterations");
+  e = config_error(R"({"seed": -1})");
+  EXPECT_EQ(e.json_path(), "/seed");
+  e = config_error(R"({"seed": 1.5})");
+  EXPECT_EQ(e.json_path(), "/seed");
+  e = config_error(R"({"seed": 1e300})");
+  EXPECT_EQ(e.json_path(), "/seed");
+  e = config_error(R"({"weights": {"hoi": true}})");
+  EXPECT_EQ(e.json_path(), "/weights/hoi");
+  e = config_error(R"({"wieghts": {"hoi": 1}})");
+  EXPECT_EQ(e.json_path(), "/wieghts/hoi");
+  EXPECT_NE(e.reason().find("unknown option"), std::string::npos);
+  e = config_error("[1]");
+  EXPECT_NE(e.reason().find("must be a JSON object"), std::string::npos);
+}
+
+// A config is parsed as a scene document is: duplicate keys, deep nesting and syntax
+// errors are refused with the path or position.
+TEST(Options, ConfigParsedWithTheDocumentLimits) {
+  InputError e = config_error(R"({"seed": 1, "seed": 2})");
+  EXPECT_EQ(e.json_path(), "/seed");
+  EXPECT_NE(e.reason().find("duplicate key"), std::string::npos);
+  e = config_error(R"({"phase1": {"iterations": 1, "iterations": 2}})");
+  EXPECT_EQ(e.json_path(), "/phase1/iterations");
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "{\"a\": ";
+  e = config_error(deep + "1" + std::string(100000, '}'));
+  EXPECT_NE(e.reason().find("nested deeper than 64"), std::string::npos) << e.what();
+  e = config_error("{\"seed\": 1");
+  EXPECT_NE(e.reason().find("line 1"), std::string::npos) << e.what();
+}
+
+TEST(Options, ValidateNamesTheJsonPath) {
+  InferOptions o;
+  std::string why;
+  o.weights.hoi = -1;
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_EQ(why.rfind("/weights/hoi: ", 0), 0u) << why;
+  o = InferOptions{};
+  o.phase1.iterations = -1;
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_EQ(why.rfind("/phase1/iterations: ", 0), 0u) << why;
+}
+
 }  // namespace holistic

@@ -369,6 +369,72 @@ TEST(Adapters, OpenPoseLayoutsDefaultKAndErrors) {
   fs::remove_all(d);
 }
 
+// The adapters read counts and sizes as whole numbers within bounds (a float out of an
+// integer's range has no defined conversion) and hold a scene to the documented limits.
+InputError import_error(const ImportOptions& o, const fs::path& dir) {
+  try {
+    import_observations(o, dir.string(), nullptr);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted";
+  return InputError("", "", "");
+}
+
+TEST(Adapters, NumbersAreWholeAndCountsBounded) {
+  const fs::path d = temp_dir();
+  ImportOptions o;
+  o.coco_json = (d / "coco.json").string();
+  auto coco = [&](const std::string& image, const std::string& category) {
+    write_file(d / "coco.json", "{\"images\": [" + image + "], \"categories\": [" + category +
+                                    "], \"annotations\": [{\"image_id\": 7, \"category_id\": 62, "
+                                    "\"bbox\": [1, 2, 30, 40]}]}");
+  };
+  coco(R"({"id": 7, "width": 640.0, "height": 480})", R"({"id": 62, "name": "chair"})");
+  const Scene ok = import_observations(o, d.string(), nullptr);
+  ASSERT_TRUE(ok.image);
+  EXPECT_EQ(ok.image->width, 640);
+  ASSERT_EQ(ok.objects.size(), 1u);
+  coco(R"({"id": 7, "width": 640.5, "height": 480})", R"({"id": 62, "name": "chair"})");
+  InputError e = import_error(o, d);
+  EXPECT_EQ(e.json_path(), "/images/0/width");
+  EXPECT_NE(e.reason().find("whole number"), std::string::npos) << e.what();
+  coco(R"({"id": 7, "width": 1e12, "height": 480})", R"({"id": 62, "name": "chair"})");
+  EXPECT_EQ(import_error(o, d).json_path(), "/images/0/width");
+  coco(R"({"id": 7, "width": 640, "height": -480})", R"({"id": 62, "name": "chair"})");
+  EXPECT_EQ(import_error(o, d).json_path(), "/images/0/height");
+  coco(R"({"id": 7, "width": 640, "height": 480})", R"({"id": 1e12, "name": "chair"})");
+  EXPECT_EQ(import_error(o, d).json_path(), "/categories/0/id");
+  coco(R"({"id": 7.5, "width": 640, "height": 480})", R"({"id": 62, "name": "chair"})");
+  EXPECT_EQ(import_error(o, d).json_path(), "/images/0/id");
+
+  o = ImportOptions{};
+  o.width = 640;
+  o.height = 480;
+  o.detections_json = (d / "det.json").string();
+  std::string det = "[";
+  for (int i = 0; i <= kMaxSceneObjects; ++i) det += std::string(i ? ", " : "") + R"({"bbox": [1, 2, 30, 40], "class": "chair"})";
+  write_file(d / "det.json", det + "]");
+  e = import_error(o, d);
+  EXPECT_EQ(e.json_path(), "/" + std::to_string(kMaxSceneObjects));
+  EXPECT_NE(e.reason().find("at most 500"), std::string::npos) << e.what();
+
+  o.detections_json.clear();
+  o.openpose_json = (d / "pose.json").string();
+  std::string k18 = "[";
+  for (int i = 0; i < 18; ++i) k18 += (i ? "," : "") + std::to_string(100 + i) + "," + std::to_string(50 + 10 * i) + ",0.9";
+  std::string people = "{\"people\": [";
+  for (int i = 0; i <= kMaxSceneHumans; ++i) people += std::string(i ? ", " : "") + "{\"pose_keypoints_2d\": " + k18 + "]}";
+  write_file(d / "pose.json", people + "]}");
+  e = import_error(o, d);
+  EXPECT_EQ(e.json_path(), "/people/" + std::to_string(kMaxSceneHumans));
+
+  o.width = kMaxImageSide + 1;
+  std::string why;
+  EXPECT_FALSE(o.validate(&why));
+  fs::remove_all(d);
+}
+
 TEST(Adapters, ImageSizeFromPngHeader) {
   const fs::path d = temp_dir();
   const unsigned char png[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13, 'I', 'H', 'D', 'R',

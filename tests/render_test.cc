@@ -1,7 +1,7 @@
 // holistic render: pixels of the pictures, the glb read back with tinygltf, the Khronos
 // validator on it, and viewer.html in headless Chromium. The last two need npm packages
-// and Debian's chromium, installed by scripts/install-web-deps; they skip with a message
-// when those cannot be installed.
+// and Debian's chromium, installed by `make web-deps` (never by a test); they skip with a
+// message when those are missing.
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -400,17 +400,18 @@ TEST(Render, RandomScenesAndAnEmptyOneRenderWithoutSurprises) {
 
 // --- Tests that need the web tooling -------------------------------------------------
 
-bool install_web_deps(const std::string& what, std::string* why) {
+// Whether `make web-deps` has installed what a test needs; tests never install anything.
+bool have_web_deps(const std::string& what, std::string* why) {
   const fs::path script = testing::source_dir() / "scripts" / "install-web-deps";
   std::string out;
-  const int rc = run("'" + script.string() + "' " + what + " 2>&1", &out);
-  if (rc != 0) *why = "scripts/install-web-deps " + what + " failed (exit " + std::to_string(rc) + "): " + out;
+  const int rc = run("'" + script.string() + "' --check " + what + " 2>&1", &out);
+  if (rc != 0) *why = "skipping: " + out;
   return rc == 0;
 }
 
 TEST(WebTools, KhronosValidatorFindsNoErrors) {
   std::string why;
-  if (!install_web_deps("npm", &why)) GTEST_SKIP() << why;
+  if (!have_web_deps("npm", &why)) GTEST_SKIP() << why;
   TempDir dir;
   OfficeSceneOptions o;
   o.with_standing_person = true;
@@ -432,8 +433,8 @@ TEST(WebTools, KhronosValidatorFindsNoErrors) {
 
 TEST(WebTools, ViewerShowsTheSceneInHeadlessChromium) {
   std::string why;
-  if (!install_web_deps("npm", &why)) GTEST_SKIP() << why;
-  if (!install_web_deps("chromium", &why)) GTEST_SKIP() << why;
+  if (!have_web_deps("npm", &why)) GTEST_SKIP() << why;
+  if (!have_web_deps("chromium", &why)) GTEST_SKIP() << why;
   TempDir dir;
   OfficeSceneOptions o;
   o.with_standing_person = true;

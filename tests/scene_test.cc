@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -721,6 +722,51 @@ TEST(SceneIoText, DeepNestingIsAnErrorNotACrash) {
       "in.json"));
 }
 
+// The documented limits (scene/scene.h): a document with more objects or people than a
+// scene may hold is refused at the list, before any entry is read.
+TEST(SceneIoText, ObjectAndPeopleLimits) {
+  const std::string head =
+      "{\"format\": \"holistic-scene/1\", \"camera\": {\"K\": [[1,0,0],[0,1,0],[0,0,1]]}, ";
+  auto list = [](const char* prefix, int n) {
+    std::string out = "[";
+    for (int i = 0; i < n; ++i)
+      out += std::string(i ? ", " : "") + "{\"id\": \"" + prefix + std::to_string(i) + "\", \"label\": \"chair\"}";
+    return out + "]";
+  };
+  EXPECT_NO_THROW(parse_scene_text(head + "\"objects\": " + list("o", kMaxSceneObjects) + "}", "in.json"));
+  InputError e = text_error(head + "\"objects\": " + list("o", kMaxSceneObjects + 1) + "}");
+  EXPECT_EQ(e.json_path(), "/objects");
+  EXPECT_NE(e.reason().find("at most 500"), std::string::npos) << e.what();
+  // People need no field but the id.
+  auto people = [](int n) {
+    std::string out = "[";
+    for (int i = 0; i < n; ++i) out += std::string(i ? ", " : "") + "{\"id\": \"h" + std::to_string(i) + "\"}";
+    return out + "]";
+  };
+  EXPECT_NO_THROW(parse_scene_text(head + "\"humans\": " + people(kMaxSceneHumans) + "}", "in.json"));
+  e = text_error(head + "\"humans\": " + people(kMaxSceneHumans + 1) + "}");
+  EXPECT_EQ(e.json_path(), "/humans");
+  EXPECT_NE(e.reason().find("people"), std::string::npos) << e.what();
+}
+
+// The JSON boundary that configs and adapters share with scene documents.
+TEST(SceneIoText, SharedJsonDocumentLimits) {
+  EXPECT_EQ(parse_json_document(R"({"a": [1, 2.5]})", "c.json"), json::parse(R"({"a": [1, 2.5]})"));
+  try {
+    parse_json_document(R"({"seed": 1, "seed": 2})", "c.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "c.json");
+    EXPECT_EQ(e.json_path(), "/seed");
+  }
+  try {
+    parse_json_document(std::string(100000, '['), "c.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.reason().find("nested deeper than 64"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneIoText, RootMustBeAnObject) {
   const InputError e = text_error("[1, 2]");
   EXPECT_EQ(e.json_path(), "");
@@ -807,6 +853,24 @@ TEST(SceneFiles, AtomicWriteLeavesNothingOnFailure) {
   s.objects[0].box3d->center.x() = NAN;
   EXPECT_THROW(write_scene_file((dir.path / "nan.json").string(), s), std::invalid_argument);
   EXPECT_EQ(dir.files(), std::vector<std::string>{"taken"});
+}
+
+// Several files written as one step: a failure on any leaves every path as it was,
+// including files that existed before.
+TEST(SceneFiles, WritingSeveralFilesIsAllOrNothing) {
+  TempDir dir;
+  const fs::path a = dir.path / "a.json", b = dir.path / "b.csv";
+  write_texts_atomic({{a.string(), "new a"}, {b.string(), "new b"}});
+  EXPECT_EQ(slurp(a), "new a");
+  EXPECT_EQ(slurp(b), "new b");
+  const fs::path nowhere = dir.path / "no_such_folder" / "c.json";
+  EXPECT_THROW(write_texts_atomic({{a.string(), "newer a"}, {b.string(), "newer b"}, {nowhere.string(), "c"}}),
+               std::runtime_error);
+  EXPECT_EQ(slurp(a), "new a");
+  EXPECT_EQ(slurp(b), "new b");
+  std::vector<std::string> files = dir.files();
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"a.json", "b.csv"}));
 }
 
 // Real COCO keypoints through the reader: pelvis lands between the hips, inside the box.

@@ -139,18 +139,10 @@ std::string per_scene_csv(const BenchResult& r) {
 int run_bench_command(const BenchArgs& a) {
   BenchOptions options;
   if (!a.config.empty()) {
-    std::ifstream in(a.config);
-    if (!in) {
-      std::cerr << "holistic bench: " << a.config << ": cannot open the config file\n";
-      return kExitBadInput;
-    }
     try {
-      options.infer.update_from_json(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::parse_error& e) {
-      std::cerr << "holistic bench: " << a.config << ": not JSON: " << e.what() << "\n";
-      return kExitBadInput;
-    } catch (const std::runtime_error& e) {
-      std::cerr << "holistic bench: " << a.config << ": " << e.what() << "\n";
+      options.infer.update_from_config_file(a.config);
+    } catch (const InputError& e) {
+      std::cerr << "holistic bench: " << e.what() << "\n";
       return kExitBadInput;
     }
   }

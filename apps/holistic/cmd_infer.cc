@@ -66,12 +66,13 @@ int run_infer(const InferArgs& a) {
     std::cerr << "holistic infer: " << e.what() << "\n";
     return kExitBadInput;
   }
+  // Both files or neither: a failure leaves the output and a trace from before as they were.
   try {
-    if (!a.trace.empty()) write_text_atomic(a.trace, trace_csv(result.report.trace));
-    write_scene_file(a.output, result.scene);
-  } catch (const std::runtime_error& e) {
+    std::vector<std::pair<std::string, std::string>> files = {{a.output, scene_to_text(result.scene)}};
+    if (!a.trace.empty()) files.emplace_back(a.trace, trace_csv(result.report.trace));
+    write_texts_atomic(files);
+  } catch (const std::exception& e) {
     std::cerr << "holistic infer: " << e.what() << "\n";
-    if (!a.trace.empty()) std::remove(a.trace.c_str());
     return kExitBadInput;
   }
   if (!a.quiet) {

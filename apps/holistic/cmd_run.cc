@@ -38,16 +38,15 @@ int run_run(const RunArgs& a) {
     return kExitBadInput;
   }
   for (const std::string& w : imported.warnings) std::cerr << "warning: " << w << "\n";
-  // Every output is written atomically; when one fails, the ones this run wrote go too.
-  std::vector<std::string> written;
+  // Every output or none: a failure leaves the files from before as they were.
   try {
-    if (!a.init_output.empty()) write_scene_file(a.init_output, result.initial), written.push_back(a.init_output);
-    write_scene_file(a.output, result.scene);
-    written.push_back(a.output);
-    if (!a.trace.empty()) write_text_atomic(a.trace, trace_csv(result.infer.trace));
+    std::vector<std::pair<std::string, std::string>> files;
+    if (!a.init_output.empty()) files.emplace_back(a.init_output, scene_to_text(result.initial));
+    files.emplace_back(a.output, scene_to_text(result.scene));
+    if (!a.trace.empty()) files.emplace_back(a.trace, trace_csv(result.infer.trace));
+    write_texts_atomic(files);
   } catch (const std::exception& e) {
     std::cerr << "holistic run: " << e.what() << "\n";
-    for (const std::string& f : written) std::remove(f.c_str());
     return kExitBadInput;
   }
   if (!a.quiet) {

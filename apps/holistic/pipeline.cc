@@ -12,18 +12,10 @@ namespace holistic::cli {
 
 bool make_infer_options(const PipelineFlags& f, bool as_run, InferOptions* o, std::string* why) {
   if (!f.config.empty()) {
-    std::ifstream in(f.config);
-    if (!in) {
-      *why = f.config + ": cannot open the config file";
-      return false;
-    }
     try {
-      o->update_from_json(nlohmann::json::parse(in));
-    } catch (const nlohmann::json::parse_error& e) {
-      *why = f.config + ": not JSON: " + e.what();
-      return false;
-    } catch (const std::runtime_error& e) {
-      *why = f.config + ": " + e.what();
+      o->update_from_config_file(f.config);
+    } catch (const InputError& e) {
+      *why = e.what();
       return false;
     }
   }

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 
 #include "eval/metrics.h"
@@ -118,6 +120,14 @@ bool EvalOptions::validate(std::string* error) const {
 }
 
 SceneMatching match_scenes(const Scene& pred, const Scene& truth, const EvalOptions& options) {
+  // The assignment is cubic in the counts: the documented limits (scene/scene.h) keep it
+  // under about 1e8 steps.
+  for (const Scene* s : {&pred, &truth})
+    if (s->objects.size() > static_cast<std::size_t>(kMaxSceneObjects) ||
+        s->humans.size() > static_cast<std::size_t>(kMaxSceneHumans))
+      throw std::invalid_argument(std::string(s == &pred ? "prediction" : "truth") + " has more than " +
+                                  std::to_string(kMaxSceneObjects) + " objects or " +
+                                  std::to_string(kMaxSceneHumans) + " people");
   const CategoryTable& cats = CategoryTable::builtin();
   SceneMatching m;
   const int nt = static_cast<int>(truth.objects.size()), np = static_cast<int>(pred.objects.size());

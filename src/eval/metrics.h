@@ -37,6 +37,7 @@ struct SceneMatching {
   std::vector<MatchKind> human_kind;
 };
 
+// Throws std::invalid_argument for a scene beyond the documented limits (scene/scene.h).
 SceneMatching match_scenes(const Scene& pred, const Scene& truth, const EvalOptions& options);
 
 // A running mean. NaN when empty.

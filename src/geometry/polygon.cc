@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace holistic {
 namespace {
@@ -74,6 +75,10 @@ double ccw_copy(const ConvexPolygon& in, ConvexPolygon* out) {
 
 }  // namespace
 
+void ConvexPolygon::overflow() {
+  throw std::length_error("ConvexPolygon: more than " + std::to_string(kMaxVertices) + " vertices");
+}
+
 double polygon_area(const ConvexPolygon& poly) {
   if (poly.n < 3) return 0.0;
   return 0.5 * std::abs(signed_area2(poly));
@@ -111,7 +116,9 @@ double convex_intersection_area(const ConvexPolygon& a, const ConvexPolygon& b) 
 void convex_hull(const Vec2* points, int n, ConvexPolygon* out) {
   out->clear();
   if (points == nullptr || n <= 0) return;
-  n = std::min(n, ConvexPolygon::kMaxVertices);
+  if (n > ConvexPolygon::kMaxVertices)
+    throw std::length_error("convex_hull: " + std::to_string(n) + " points, more than the " +
+                            std::to_string(ConvexPolygon::kMaxVertices) + " a polygon holds");
   std::array<Vec2, ConvexPolygon::kMaxVertices> p;
   std::copy(points, points + n, p.begin());
   const auto less = [](const Vec2& a, const Vec2& b) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <stdexcept>
 
 #include "geometry/types.h"
 
@@ -10,6 +11,11 @@ namespace holistic {
 
 // A convex polygon with vertices in counter-clockwise order (in a y-up frame; in the
 // image's y-down frame the same routines work, the order is then clockwise on screen).
+// The capacity is fixed: the polygons here are box footprints and rectangles (4
+// vertices), projected box hulls (at most 20) and their intersections (at most the sum
+// of the inputs' counts), all within 32. A vertex past the capacity is a programming
+// error, reported by std::length_error rather than dropped (which would silently change
+// an area).
 struct ConvexPolygon {
   static constexpr int kMaxVertices = 32;
   std::array<Vec2, kMaxVertices> v;
@@ -17,9 +23,14 @@ struct ConvexPolygon {
 
   void clear() { n = 0; }
   void push(const Vec2& p) {
-    if (n < kMaxVertices) v[n++] = p;
+    if (n >= kMaxVertices) [[unlikely]]
+      overflow();
+    v[n++] = p;
   }
   bool empty() const { return n < 3; }
+
+ private:
+  [[noreturn]] static void overflow();
 };
 
 // Area of a simple polygon (absolute value; 0 for fewer than three vertices).
@@ -33,7 +44,7 @@ void clip_convex(const ConvexPolygon& subject, const ConvexPolygon& clip, Convex
 double convex_intersection_area(const ConvexPolygon& a, const ConvexPolygon& b);
 
 // Convex hull (Andrew's monotone chain) of n points, counter-clockwise, collinear
-// points dropped. At most ConvexPolygon::kMaxVertices input points are used.
+// points dropped. More than ConvexPolygon::kMaxVertices points: std::length_error.
 void convex_hull(const Vec2* points, int n, ConvexPolygon* out);
 
 // Axis-aligned bounding rectangle of the polygon (an invalid Rect2 when empty).

@@ -60,6 +60,14 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
   pitch_roll_from_cam_from_world(scene.camera.cam_from_world, &pitch, &roll);
   S.camera.set(scene.camera.K, pitch, roll);
 
+  // The documented limits (scene/scene.h) bound the collision term's pair table and the
+  // cost of every proposal; the reader enforces them, scenes built in memory meet them here.
+  if (scene.objects.size() > static_cast<std::size_t>(kMaxSceneObjects))
+    throw SceneNotReady("/objects: more than " + std::to_string(kMaxSceneObjects) + " objects (" +
+                        std::to_string(scene.objects.size()) + ")");
+  if (scene.humans.size() > static_cast<std::size_t>(kMaxSceneHumans))
+    throw SceneNotReady("/humans: more than " + std::to_string(kMaxSceneHumans) + " people (" +
+                        std::to_string(scene.humans.size()) + ")");
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
     if (!o.box3d)

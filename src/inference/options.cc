@@ -4,6 +4,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "scene/io.h"
+
 namespace holistic {
 namespace {
 
@@ -70,6 +72,14 @@ void visit_ints(Options& o, Fn&& fn) {
   fn("support_reselect_every", o.support_reselect_every);
 }
 
+// "phase1.iterations" -> "/phase1/iterations", the option's place in a --config file.
+std::string pointer_name(const std::string& name) {
+  std::string pointer = "/" + name;
+  for (auto& ch : pointer)
+    if (ch == '.') ch = '/';
+  return pointer;
+}
+
 }  // namespace
 
 bool InferOptions::validate(std::string* error) const {
@@ -82,14 +92,15 @@ bool InferOptions::validate(std::string* error) const {
   visit_numbers(*this, [&](const std::string& name, double v) {
     if (ok && (!std::isfinite(v) || v < 0)) {
       ok = false;
-      why = "option " + name + " must be a finite number >= 0 (got " + std::to_string(v) + ")";
+      why = pointer_name(name) + ": must be a finite number >= 0 (got " + std::to_string(v) + ")";
     }
   });
   if (!ok) return fail(why);
   visit_ints(*this, [&](const std::string& name, int v) {
-    if (ok && v < 0) {
+    if (ok && (v < 0 || v > kMaxIterations)) {
       ok = false;
-      why = "option " + name + " must be >= 0";
+      why = pointer_name(name) + ": must be in [0, " + std::to_string(kMaxIterations) + "] (got " +
+            std::to_string(v) + ")";
     }
   });
   if (!ok) return fail(why);
@@ -108,8 +119,53 @@ bool InferOptions::validate(std::string* error) const {
   return true;
 }
 
-void InferOptions::update_from_json(const nlohmann::json& config) {
-  if (!config.is_object()) throw std::runtime_error("/: the config must be a JSON object");
+namespace {
+
+std::string number_text(const nlohmann::json& v) { return v.dump(); }
+
+// A whole number in [0, max]: integers as written, or a float with no fraction (10.0 as
+// some writers emit it). Checked before converting, as a float beyond the target's
+// range has no defined conversion.
+template <typename Fail>
+long long whole_count(const nlohmann::json& v, long long max, const std::string& pointer, Fail&& fail) {
+  if (!v.is_number()) fail(pointer, "must be a whole number, got " + number_text(v));
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(max))
+      fail(pointer, "must be at most " + std::to_string(max) + ", got " + number_text(v));
+    return static_cast<long long>(v.get<std::uint64_t>());
+  }
+  if (v.is_number_integer()) {
+    const long long x = v.get<long long>();
+    if (x < 0) fail(pointer, "must be >= 0, got " + number_text(v));
+    if (x > max) fail(pointer, "must be at most " + std::to_string(max) + ", got " + number_text(v));
+    return x;
+  }
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || x != std::floor(x)) fail(pointer, "must be a whole number, got " + number_text(v));
+  if (x < 0) fail(pointer, "must be >= 0, got " + number_text(v));
+  if (x > static_cast<double>(max))
+    fail(pointer, "must be at most " + std::to_string(max) + ", got " + number_text(v));
+  return static_cast<long long>(x);
+}
+
+// The seed: any unsigned 64-bit integer (a float only when it is whole and below 2^64).
+template <typename Fail>
+std::uint64_t seed_value(const nlohmann::json& v, Fail&& fail) {
+  if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isfinite(x) && x == std::floor(x) && x >= 0 && x < 18446744073709551616.0)
+      return static_cast<std::uint64_t>(x);
+  }
+  fail("/seed", "must be an unsigned integer, got " + v.dump());
+  return 0;
+}
+
+}  // namespace
+
+template <typename Fail>
+void InferOptions::apply_json(const nlohmann::json& config, Fail&& fail) {
+  if (!config.is_object()) fail("", "the config must be a JSON object");
   nlohmann::json flat = config.flatten();
   // flatten() writes an empty object as a null leaf: an empty group sets nothing.
   for (auto it = flat.begin(); it != flat.end();) {
@@ -117,28 +173,29 @@ void InferOptions::update_from_json(const nlohmann::json& config) {
     if (it->is_null() && config.contains(ptr) && config.at(ptr).is_object()) it = flat.erase(it);
     else ++it;
   }
-  auto take = [&](const std::string& name, auto& field) {
-    std::string pointer = "/" + name;
-    for (auto& ch : pointer)
-      if (ch == '.') ch = '/';
+  visit_numbers(*this, [&](const std::string& name, double& field) {
+    const std::string pointer = pointer_name(name);
     auto it = flat.find(pointer);
     if (it == flat.end()) return;
-    if (!it->is_number())
-      throw std::runtime_error(pointer + ": must be a number");
-    field = it->template get<std::remove_reference_t<decltype(field)>>();
+    if (!it->is_number()) fail(pointer, "must be a number");
+    field = it->get<double>();
     flat.erase(it);
-  };
-  visit_numbers(*this, take);
-  visit_ints(*this, take);
+  });
+  visit_ints(*this, [&](const std::string& name, int& field) {
+    const std::string pointer = pointer_name(name);
+    auto it = flat.find(pointer);
+    if (it == flat.end()) return;
+    field = static_cast<int>(whole_count(*it, kMaxIterations, pointer, fail));
+    flat.erase(it);
+  });
   for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace", "/objects_2d_hull"}) {
     auto it = flat.find(name);
     if (it == flat.end()) continue;
     const std::string key = std::string(name).substr(1);
     if (key == "seed") {
-      if (!it->is_number_unsigned()) throw std::runtime_error("/seed: must be an unsigned integer");
-      seed = it->get<std::uint64_t>();
+      seed = seed_value(*it, fail);
     } else {
-      if (!it->is_boolean()) throw std::runtime_error(std::string(name) + ": must be true or false");
+      if (!it->is_boolean()) fail(name, "must be true or false");
       (key == "use_hoi"       ? use_hoi
        : key == "use_physics" ? use_physics
        : key == "record_trace" ? record_trace
@@ -146,7 +203,24 @@ void InferOptions::update_from_json(const nlohmann::json& config) {
     }
     flat.erase(it);
   }
-  if (!flat.empty()) throw std::runtime_error(flat.begin().key() + ": unknown option");
+  if (!flat.empty()) fail(flat.begin().key(), "unknown option");
+}
+
+void InferOptions::update_from_json(const nlohmann::json& config) {
+  apply_json(config, [](const std::string& pointer, const std::string& reason) {
+    throw std::runtime_error((pointer.empty() ? std::string("/") : pointer) + ": " + reason);
+  });
+}
+
+void InferOptions::update_from_config_text(const std::string& text, const std::string& file) {
+  const nlohmann::json config = parse_json_document(text, file);
+  apply_json(config, [&](const std::string& pointer, const std::string& reason) {
+    throw InputError(file, pointer, reason);
+  });
+}
+
+void InferOptions::update_from_config_file(const std::string& path) {
+  update_from_config_text(read_input_file(path), path);
 }
 
 nlohmann::json InferOptions::to_json() const {

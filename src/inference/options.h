@@ -55,6 +55,11 @@ struct EvidenceSpreads {
   double camera_height_m = 0.15;
 };
 
+// Largest proposal count of one phase, and of support_reselect_every: 10 million
+// proposals are about 10 s of one phase at the measured 1 M proposals/s; more is a typo
+// (or a float like 1e12) rather than a schedule.
+constexpr int kMaxIterations = 10'000'000;
+
 struct InferOptions {
   std::uint64_t seed = 1;
   bool use_hoi = true;      // false: the paper's "w/o HOI" ablation
@@ -100,11 +105,23 @@ struct InferOptions {
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;
 
+  // Errors name the option by its JSON pointer ("/phase1/iterations: ...").
   bool validate(std::string* error) const;
-  // Reads options from a JSON object (the --config file); unknown keys are errors.
-  // Throws std::runtime_error naming the key.
+  // Reads options from a JSON object; unknown keys are errors. Counts (iterations,
+  // support_reselect_every) must be whole numbers (10.0 is, 10.7 is not) in
+  // [0, kMaxIterations]; the seed an unsigned 64-bit integer. Throws std::runtime_error
+  // "<json pointer>: <reason>".
   void update_from_json(const nlohmann::json& config);
+  // The --config file: parsed with the scene documents' limits (scene/io.h: nesting
+  // depth, size, duplicate keys are errors), then read as update_from_json does.
+  // Throws InputError naming the file, the JSON path and the reason.
+  void update_from_config_text(const std::string& text, const std::string& file);
+  void update_from_config_file(const std::string& path);
   nlohmann::json to_json() const;
+
+ private:
+  template <typename Fail>
+  void apply_json(const nlohmann::json& config, Fail&& fail);
 };
 
 }  // namespace holistic

@@ -262,6 +262,9 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       if (!priors.has(action) || priors[action].categories.empty()) continue;
       if (problem->humans[h].actions[a] < options.top_down_threshold) continue;
       if (matched_object(*problem, h, action) >= 0) continue;
+      // A scene holds at most kMaxSceneObjects objects (scene/scene.h), so that its
+      // document reads back; a full scene gets no more.
+      if (problem->objects.size() >= static_cast<std::size_t>(kMaxSceneObjects)) continue;
       // Every category of the action reaches the same least energy at the mean offset;
       // the prior lists them most typical first, so the first one is created.
       const int cat = categories.find(priors[action].categories.front());

@@ -42,6 +42,14 @@ double number_at(const json& v, const std::string& file, const std::string& path
   return x;
 }
 
+void Gathered::add_human(Human h, const std::string& file, const std::string& path) {
+  if (humans.size() >= static_cast<std::size_t>(kMaxSceneHumans))
+    throw InputError(file, path,
+                     "more than " + std::to_string(kMaxSceneHumans) + " people; a scene holds at most " +
+                         std::to_string(kMaxSceneHumans));
+  humans.push_back(std::move(h));
+}
+
 void Gathered::set_size(int w, int h, const std::string& from) {
   if (width > 0 && (w != width || h != height)) {
     warn("image size " + std::to_string(w) + "x" + std::to_string(h) + " from " + from + " differs from " +
@@ -54,12 +62,18 @@ void Gathered::set_size(int w, int h, const std::string& from) {
   size_source = from;
 }
 
-void Gathered::add_object(const std::string& class_name, Rect2 box, double score, const std::string& where) {
+void Gathered::add_object(const std::string& class_name, Rect2 box, double score, const std::string& file,
+                          const std::string& path) {
+  const std::string where = file + ": " + path;
   if (!(box.x2 > box.x1 && box.y2 > box.y1)) {
     warn(where + ": empty box [" + std::to_string(box.x1) + ", " + std::to_string(box.y1) + ", " +
          std::to_string(box.x2) + ", " + std::to_string(box.y2) + "]; skipped");
     return;
   }
+  if (objects.size() >= static_cast<std::size_t>(kMaxSceneObjects))
+    throw InputError(file, path,
+                     "more than " + std::to_string(kMaxSceneObjects) + " objects; a scene holds at most " +
+                         std::to_string(kMaxSceneObjects));
   bool known = false;
   Object o;
   o.label = canonical_label(class_name, &known);
@@ -99,7 +113,7 @@ bool jpeg_size(std::istream& in, int* w, int* h) {
       if (!in.read(reinterpret_cast<char*>(b), 5)) return false;
       *h = static_cast<int>(be16(b + 1));
       *w = static_cast<int>(be16(b + 3));
-      return *w > 0 && *h > 0;
+      return *w > 0 && *h > 0;  // 16 bits: within kMaxImageSide
     }
     in.seekg(len - 2, std::ios::cur);
   }
@@ -126,9 +140,12 @@ bool read_image_size(const std::string& path, int* w, int* h, std::string* error
     in.clear();
     if (jpeg_size(in, w, h)) return true;
   } else if (b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') {
-    *w = static_cast<int>(be32(b + 16));
-    *h = static_cast<int>(be32(b + 20));
-    if (*w > 0 && *h > 0) return true;
+    const std::uint32_t pw = be32(b + 16), ph = be32(b + 20);
+    if (pw > 0 && ph > 0 && pw <= kMaxImageSide && ph <= kMaxImageSide) {
+      *w = static_cast<int>(pw);
+      *h = static_cast<int>(ph);
+      return true;
+    }
   }
   if (image_size_fallback && image_size_fallback(path, w, h)) return true;
   if (error) *error = "cannot read the image size (JPEG and PNG headers are understood)";
@@ -142,8 +159,9 @@ Mat3 default_intrinsics(int width, int height, double fov_deg) {
   return K;
 }
 
-Mat3 read_matrix_text(const std::string& path) {
-  std::string text = adapter_detail::read_text_file(path);
+Mat3 read_matrix_text(const std::string& path) { return parse_matrix_text(adapter_detail::read_text_file(path), path); }
+
+Mat3 parse_matrix_text(std::string text, const std::string& path) {
   for (char& c : text)
     if (c == ',' || c == '[' || c == ']' || c == ';') c = ' ';
   std::istringstream ss(text);
@@ -189,6 +207,8 @@ bool ImportOptions::validate(std::string* error) const {
     return fail("a SUN RGB-D label file needs its calib file (--sunrgbd-calib)");
   if (!(min_score >= 0 && min_score <= 1)) return fail("min_score must be in [0, 1]");
   if ((width > 0) != (height > 0) || width < 0 || height < 0) return fail("give both width and height, positive");
+  if (width > kMaxImageSide || height > kMaxImageSide)
+    return fail("the image size is at most " + std::to_string(kMaxImageSide) + " pixels a side");
   if (!(default_fov_deg > 1 && default_fov_deg < 179)) return fail("default_fov_deg must be in (1, 179)");
   return true;
 }
@@ -202,8 +222,12 @@ void check_K(const Mat3& K, const std::string& file) {
     throw InputError(file, "", "expected the form [[fx, 0, cx], [0, fy, cy], [0, 0, 1]]");
 }
 
-void read_detections(const std::string& path, Gathered* g) {
-  const json doc = adapter_detail::read_json_file(path);
+}  // namespace
+
+namespace adapter_detail {
+
+void parse_detections_text(const std::string& text, const std::string& path, Gathered* g) {
+  const json doc = io_detail::parse_json_text(text, path);
   if (!doc.is_array()) throw InputError(path, "", "expected a list of {\"bbox\": [x1, y1, x2, y2], \"class\": name}");
   for (size_t i = 0; i < doc.size(); ++i) {
     const std::string p = "/" + std::to_string(i);
@@ -218,13 +242,13 @@ void read_detections(const std::string& path, Gathered* g) {
     for (int k = 0; k < 4; ++k) v[k] = adapter_detail::number_at(b[k], path, p + "/bbox/" + std::to_string(k));
     double score = 1.0;
     if (e.contains("score")) score = adapter_detail::number_at(e["score"], path, p + "/score");
-    g->add_object(e["class"].get<std::string>(), Rect2{v[0], v[1], v[2], v[3]}, score, path + ": " + p);
+    g->add_object(e["class"].get<std::string>(), Rect2{v[0], v[1], v[2], v[3]}, score, path, p);
   }
   g->source(path + ": " + std::to_string(doc.size()) + " detections");
 }
 
-void read_openpose(const std::string& path, double min_score, Gathered* g) {
-  const json doc = adapter_detail::read_json_file(path);
+void parse_openpose_text(const std::string& text, const std::string& path, double min_score, Gathered* g) {
+  const json doc = io_detail::parse_json_text(text, path);
   if (!doc.is_object() || !doc.contains("people") || !doc["people"].is_array())
     throw InputError(path, "/people", "expected OpenPose output: {\"people\": [{\"pose_keypoints_2d\": [...]}]}");
   const json& people = doc["people"];
@@ -259,10 +283,22 @@ void read_openpose(const std::string& path, double min_score, Gathered* g) {
               std::to_string(min_score) + "; skipped");
       continue;
     }
-    g->humans.push_back(std::move(h));
+    g->add_human(std::move(h), path, p);
     ++kept;
   }
   g->source(path + ": " + std::to_string(kept) + " people (OpenPose)");
+}
+
+}  // namespace adapter_detail
+
+namespace {
+
+void read_detections(const std::string& path, Gathered* g) {
+  adapter_detail::parse_detections_text(adapter_detail::read_text_file(path), path, g);
+}
+
+void read_openpose(const std::string& path, double min_score, Gathered* g) {
+  adapter_detail::parse_openpose_text(adapter_detail::read_text_file(path), path, min_score, g);
 }
 
 void read_total3d(const std::string& dir, Gathered* g) {

@@ -85,6 +85,8 @@ void set_image_size_fallback(ImageSizeReader reader);
 
 // A 3x3 matrix written as 9 numbers (rows, whitespace or commas); throws InputError.
 Mat3 read_matrix_text(const std::string& path);
+// The same from text already read; `file` names the source in messages.
+Mat3 parse_matrix_text(std::string text, const std::string& file);
 
 // Object label for a detector's class name: the category's own name when the table
 // knows it (e.g. "couch" -> "sofa"), else the name lower-cased with spaces as '_'.

@@ -2,6 +2,8 @@
 // calib and label files).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -10,6 +12,7 @@
 #include "geometry/camera.h"
 #include "init/adapters_internal.h"
 #include "scene/categories.h"
+#include "scene/io_internal.h"
 
 namespace holistic {
 namespace adapter_detail {
@@ -40,11 +43,29 @@ const std::map<int, const char*>& coco_names() {
   return names;
 }
 
-long long integer_at(const json& v, const std::string& file, const std::string& path) {
+// A whole number (10 or 10.0, not 10.7) within [lo, hi]; checked before converting, as
+// a float outside the target's range has no defined conversion.
+long long integer_at(const json& v, const std::string& file, const std::string& path,
+                     long long lo = -(1LL << 53), long long hi = 1LL << 53) {
+  auto range = [&] {
+    return "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + v.dump();
+  };
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)) throw InputError(file, path, range());
+    return static_cast<long long>(v.get<std::uint64_t>());
+  }
+  if (v.is_number_integer()) {
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) throw InputError(file, path, range());
+    return x;
+  }
   const double x = number_at(v, file, path);
-  if (x != std::floor(x)) throw InputError(file, path, "expected a whole number");
+  if (x != std::floor(x)) throw InputError(file, path, "expected a whole number, got " + v.dump());
+  if (x < static_cast<double>(lo) || x > static_cast<double>(hi)) throw InputError(file, path, range());
   return static_cast<long long>(x);
 }
+
+constexpr long long kMaxId = std::numeric_limits<int>::max();
 
 // The image of a multi-image file: the one asked for, the one named like --image, or
 // the only one.
@@ -70,9 +91,11 @@ long long pick_image(const std::set<long long>& ids, const std::map<long long, s
 
 }  // namespace
 
-void read_coco(const ImportOptions& o, Gathered* g) {
+void read_coco(const ImportOptions& o, Gathered* g) { parse_coco_text(read_text_file(o.coco_json), o, g); }
+
+void parse_coco_text(const std::string& text, const ImportOptions& o, Gathered* g) {
   const std::string& file = o.coco_json;
-  const json doc = read_json_file(file);
+  const json doc = io_detail::parse_json_text(text, file);
   const bool gt = doc.is_object() && doc.contains("annotations");
   if (!gt && !doc.is_array())
     throw InputError(file, "", "expected COCO results (a list) or a COCO annotation file (with \"annotations\")");
@@ -84,17 +107,24 @@ void read_coco(const ImportOptions& o, Gathered* g) {
   std::map<long long, std::string> files;
   std::map<long long, std::pair<int, int>> sizes;
   if (gt && doc.contains("categories") && doc["categories"].is_array())
-    for (const json& c : doc["categories"])
+    for (std::size_t i = 0; i < doc["categories"].size(); ++i) {
+      const json& c = doc["categories"][i];
+      const std::string p = "/categories/" + std::to_string(i);
       if (c.is_object() && c.contains("id") && c.contains("name") && c["name"].is_string() && c["id"].is_number())
-        names[c["id"].get<int>()] = c["name"].get<std::string>();
+        names[static_cast<int>(integer_at(c["id"], file, p + "/id", -kMaxId, kMaxId))] = c["name"].get<std::string>();
+    }
   if (gt && doc.contains("images") && doc["images"].is_array())
-    for (const json& im : doc["images"])
+    for (std::size_t i = 0; i < doc["images"].size(); ++i) {
+      const json& im = doc["images"][i];
+      const std::string p = "/images/" + std::to_string(i);
       if (im.is_object() && im.contains("id") && im["id"].is_number()) {
-        const long long id = im["id"].get<long long>();
+        const long long id = integer_at(im["id"], file, p + "/id");
         if (im.contains("file_name") && im["file_name"].is_string()) files[id] = im["file_name"].get<std::string>();
         if (im.contains("width") && im.contains("height") && im["width"].is_number() && im["height"].is_number())
-          sizes[id] = {im["width"].get<int>(), im["height"].get<int>()};
+          sizes[id] = {static_cast<int>(integer_at(im["width"], file, p + "/width", 1, kMaxImageSide)),
+                       static_cast<int>(integer_at(im["height"], file, p + "/height", 1, kMaxImageSide))};
       }
+    }
   std::set<long long> ids;
   for (size_t i = 0; i < list.size(); ++i) {
     const json& e = list[i];
@@ -113,14 +143,14 @@ void read_coco(const ImportOptions& o, Gathered* g) {
     const json& e = list[i];
     const std::string p = base + std::to_string(i);
     if (integer_at(e["image_id"], file, p + "/image_id") != image_id) continue;
-    if (e.contains("iscrowd") && e["iscrowd"].is_number() && e["iscrowd"].get<int>() != 0) continue;
+    if (e.contains("iscrowd") && e["iscrowd"].is_number() && e["iscrowd"].get<double>() != 0) continue;
     const double score = e.contains("score") ? number_at(e["score"], file, p + "/score") : 1.0;
     if (score < o.min_score) {
       ++low;
       continue;
     }
     if (!e.contains("category_id")) throw InputError(file, p + "/category_id", "missing required field");
-    const int cat = static_cast<int>(integer_at(e["category_id"], file, p + "/category_id"));
+    const int cat = static_cast<int>(integer_at(e["category_id"], file, p + "/category_id", -kMaxId, kMaxId));
     const std::string name = names.count(cat) ? names[cat] : "coco_" + std::to_string(cat);
     if (name == "person") {
       if (!e.contains("keypoints") || !e["keypoints"].is_array() || e["keypoints"].empty()) {
@@ -139,7 +169,7 @@ void read_coco(const ImportOptions& o, Gathered* g) {
         h.points.push_back(Vec3(number_at(k[3 * j], file, q + std::to_string(3 * j)),
                                 number_at(k[3 * j + 1], file, q + std::to_string(3 * j + 1)), std::clamp(s, 0.0, 1.0)));
       }
-      g->humans.push_back(std::move(h));
+      g->add_human(std::move(h), file, p);
       ++people;
       continue;
     }
@@ -147,7 +177,7 @@ void read_coco(const ImportOptions& o, Gathered* g) {
       throw InputError(file, p + "/bbox", "expected [x, y, width, height]");
     double v[4];
     for (int k = 0; k < 4; ++k) v[k] = number_at(e["bbox"][k], file, p + "/bbox/" + std::to_string(k));
-    g->add_object(name, Rect2{v[0], v[1], v[0] + v[2], v[1] + v[3]}, score, file + ": " + p);
+    g->add_object(name, Rect2{v[0], v[1], v[0] + v[2], v[1] + v[3]}, score, file, p);
     ++objects;
   }
   if (boxes_only) g->warn(file + ": " + std::to_string(boxes_only) + " person boxes without keypoints skipped (a person needs keypoints)");
@@ -157,7 +187,11 @@ void read_coco(const ImportOptions& o, Gathered* g) {
 }
 
 void read_sunrgbd_calib(const std::string& path, Mat3* rtilt, Mat3* K) {
-  std::istringstream lines(read_text_file(path));
+  parse_sunrgbd_calib_text(read_text_file(path), path, rtilt, K);
+}
+
+void parse_sunrgbd_calib_text(const std::string& text, const std::string& path, Mat3* rtilt, Mat3* K) {
+  std::istringstream lines(text);
   std::string line;
   Mat3* out[2] = {rtilt, K};
   for (int m = 0; m < 2; ++m) {
@@ -172,19 +206,17 @@ void read_sunrgbd_calib(const std::string& path, Mat3* rtilt, Mat3* K) {
   }
   if (!is_rotation(*rtilt, 1e-3)) throw InputError(path, "line 1", "Rtilt is not a rotation");
   if (!((*K)(0, 0) > 0 && (*K)(1, 1) > 0)) throw InputError(path, "line 2", "fx and fy must be positive");
+  // The image size may be taken as twice the principal point (read_sunrgbd).
+  for (int i : {0, 1})
+    if (!((*K)(i, 2) > 0 && (*K)(i, 2) <= kMaxImageSide / 2))
+      throw InputError(path, "line 2", std::string(i ? "cy" : "cx") + " must be in (0, " +
+                                           std::to_string(kMaxImageSide / 2) + "] pixels");
 }
 
-namespace {
+std::vector<SunLabel> read_sun_labels(const std::string& path) { return parse_sun_labels_text(read_text_file(path), path); }
 
-struct SunLabel {
-  std::string cls;
-  Rect2 box;
-  Vec3 center, half;  // half: w (across the heading), l (along it), h
-  double heading_x = 1, heading_y = 0;
-};
-
-std::vector<SunLabel> read_sun_labels(const std::string& path) {
-  std::istringstream lines(read_text_file(path));
+std::vector<SunLabel> parse_sun_labels_text(const std::string& text, const std::string& path) {
+  std::istringstream lines(text);
   std::vector<SunLabel> out;
   std::string line;
   for (int n = 1; std::getline(lines, line); ++n) {
@@ -201,12 +233,14 @@ std::vector<SunLabel> read_sun_labels(const std::string& path) {
     l.half = Vec3(v[7], v[8], v[9]);
     l.heading_x = v[10];
     l.heading_y = v[11];
+    if (out.size() >= static_cast<std::size_t>(kMaxSceneObjects))
+      throw InputError(path, "line " + std::to_string(n),
+                       "more than " + std::to_string(kMaxSceneObjects) + " objects; a scene holds at most " +
+                           std::to_string(kMaxSceneObjects));
     out.push_back(l);
   }
   return out;
 }
-
-}  // namespace
 
 void read_sunrgbd(const ImportOptions& o, Gathered* g) {
   Mat3 rtilt, K;
@@ -218,7 +252,7 @@ void read_sunrgbd(const ImportOptions& o, Gathered* g) {
   if (o.sunrgbd_rotation) g->rotation = level_cam_from_world() * rtilt.transpose();
   const std::vector<SunLabel> labels = read_sun_labels(o.sunrgbd_label);
   for (size_t i = 0; i < labels.size(); ++i)
-    g->add_object(labels[i].cls, labels[i].box, 1.0, o.sunrgbd_label + ": line " + std::to_string(i + 1));
+    g->add_object(labels[i].cls, labels[i].box, 1.0, o.sunrgbd_label, "line " + std::to_string(i + 1));
   if (o.image.empty() && o.width <= 0) {
     // The samples' principal point sits at the image centre.
     g->set_size(static_cast<int>(std::lround(2 * K(0, 2))), static_cast<int>(std::lround(2 * K(1, 2))),

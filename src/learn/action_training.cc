@@ -175,13 +175,23 @@ double mlp_bce(const ActionMlp& mlp, const Eigen::MatrixXd& x, const Eigen::Matr
 
 void ActionTrainOptions::update_from_json(const nlohmann::json& t) {
   if (!t.is_object()) throw std::runtime_error("training options: not an object");
+  // A count: a whole number within int (a float outside it has no defined conversion).
+  auto count = [](const nlohmann::json& v, const std::string& key) {
+    const double x = v.get<double>();
+    if (!(x == std::floor(x) && x >= 0 && x <= 1e9))
+      throw std::runtime_error("training options: '" + key + "': expected a whole number in [0, 1e9], got " + v.dump());
+    return static_cast<int>(x);
+  };
   for (const auto& [key, v] : t.items()) {
     try {
-      if (key == "seed") seed = v.get<std::uint64_t>();
-      else if (key == "samples") data.samples = v.get<int>();
+      if (key == "seed") {
+        if (!v.is_number_unsigned()) throw std::runtime_error("training options: 'seed': expected an unsigned integer");
+        seed = v.get<std::uint64_t>();
+      }
+      else if (key == "samples") data.samples = count(v, key);
       else if (key == "pose_amount") data.pose_amount = v.get<double>();
       else if (key == "posture_weight") data.posture_weight = v.get<std::array<double, kNumPostures>>();
-      else if (key == "views_per_real_pose") data.views_per_real_pose = v.get<int>();
+      else if (key == "views_per_real_pose") data.views_per_real_pose = count(v, key);
       else if (key == "keypoint_noise_rel") data.view.keypoint_noise_rel = v.get<double>();
       else if (key == "drop_probability") data.view.drop_probability = v.get<double>();
       else if (key == "coco_probability") data.view.coco_probability = v.get<double>();
@@ -189,9 +199,9 @@ void ActionTrainOptions::update_from_json(const nlohmann::json& t) {
       else if (key == "neck_missing_probability") data.view.neck_missing_probability = v.get<double>();
       else if (key == "legs_hidden_probability") data.view.legs_hidden_probability = v.get<double>();
       else if (key == "sit_legs_hidden_probability") data.sit_legs_hidden_probability = v.get<double>();
-      else if (key == "hidden") hidden = v.get<int>();
-      else if (key == "epochs") epochs = v.get<int>();
-      else if (key == "batch_size") batch_size = v.get<int>();
+      else if (key == "hidden") hidden = count(v, key);
+      else if (key == "epochs") epochs = count(v, key);
+      else if (key == "batch_size") batch_size = count(v, key);
       else if (key == "learning_rate") learning_rate = v.get<double>();
       else if (key == "final_learning_rate") final_learning_rate = v.get<double>();
       else if (key == "weight_decay") weight_decay = v.get<double>();

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +41,14 @@ Scene read_scene_file(const std::string& path);
 Scene parse_scene_text(const std::string& text, const std::string& file);
 Scene parse_scene_json(const nlohmann::json& doc, const std::string& file);
 
+// The JSON boundary every reader shares (scene documents, configs, adapters): the text
+// of a file (refused over 256 MiB, read without buffering more than that), and JSON
+// parsed with the limits above (nesting deeper than 64 levels, duplicate keys and
+// numbers too large for a double are errors naming the JSON path; syntax errors give
+// line and column). Both throw InputError.
+std::string read_input_file(const std::string& path);
+nlohmann::json parse_json_document(const std::string& text, const std::string& file);
+
 // The scene as a document: `scene.document` with every known field overwritten from
 // the scene (unknown keys kept). Writes pitch and roll beside cam_from_world, and no
 // rotation at all when has_rotation is false. Throws std::invalid_argument naming the
@@ -49,6 +59,11 @@ nlohmann::json scene_to_json(const Scene& scene);
 // On failure nothing is left at `path` (or the old file is untouched); throws
 // std::runtime_error naming the path.
 void write_text_atomic(const std::string& path, const std::string& text);
+// Several files as one step: every text is written to a temporary file beside its path
+// first, and only when all are written are they renamed into place. A failure while
+// writing leaves every path as it was (a file that existed before keeps its content);
+// throws std::runtime_error naming the path.
+void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files);
 // The document as text: two-space indentation with arrays of numbers on one line.
 std::string scene_to_text(const Scene& scene);
 void write_scene_file(const std::string& path, const Scene& scene);

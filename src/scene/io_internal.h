@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace holistic::io_detail {
 
@@ -20,10 +21,19 @@ inline std::string path_join(const std::string& path, int index) {
   return path_join(path, static_cast<std::size_t>(index));
 }
 
+// An array the parser refuses to grow past max_size elements, e.g. {"/objects", 500,
+// "objects"}: the error names the path and says "more than 500 objects".
+struct ArrayLimit {
+  std::string path;
+  std::size_t max_size;
+  std::string what;
+};
+
 // Parses JSON text, throwing InputError with line and column for syntax errors, and
-// with the JSON path for numbers too large for a double, duplicate keys and nesting
-// deeper than kMaxDepth.
-nlohmann::json parse_json_text(const std::string& text, const std::string& file);
+// with the JSON path for numbers too large for a double, duplicate keys, nesting
+// deeper than kMaxDepth and arrays longer than their limit.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file,
+                               const std::vector<ArrayLimit>& limits = {});
 
 // A number for messages: up to 10 significant digits, no trailing zeros.
 std::string format_number(double value);

@@ -47,6 +47,8 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
 // does not report at all (duplicate keys) name their JSON path; and stops at kMaxDepth.
 class TrackingSax {
  public:
+  explicit TrackingSax(const std::vector<io_detail::ArrayLimit>& limits) : limits_(limits) {}
+
   json root;
   std::string error_path;    // where parsing stopped
   std::string error_reason;  // set for errors found here rather than by the parser
@@ -120,28 +122,52 @@ class TrackingSax {
     return &slot;
   }
 
+  // False (and the error set) when the innermost container is a limited array that is full.
+  bool room_for_one_more() {
+    if (stack_.empty() || max_size_.back() == 0 || stack_.back()->size() < max_size_.back()) return true;
+    error_path = here();
+    error_reason = "more than " + std::to_string(max_size_.back()) + " " + limit_what_.back() +
+                   "; a document holds at most " + std::to_string(max_size_.back());
+    return false;
+  }
+
   bool add(json&& value) {
+    if (!room_for_one_more()) return false;
     insert(std::move(value));
     return true;
   }
 
   bool open(json&& container) {
+    if (!room_for_one_more()) return false;
     const std::string path = current_child_path();
     if (stack_.size() >= kMaxDepth) {
       error_path = path;
       error_reason = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
       return false;
     }
+    std::size_t max_size = 0;
+    std::string what;
+    if (container.is_array())
+      for (const io_detail::ArrayLimit& l : limits_)
+        if (path == l.path) max_size = l.max_size, what = l.what;
     stack_.push_back(insert(std::move(container)));
     paths_.push_back(path);
+    max_size_.push_back(max_size);
+    limit_what_.push_back(std::move(what));
     return true;
   }
 
   bool close() {
     stack_.pop_back();
     paths_.pop_back();
+    max_size_.pop_back();
+    limit_what_.pop_back();
     return true;
   }
+
+  const std::vector<io_detail::ArrayLimit>& limits_;
+  std::vector<std::size_t> max_size_;    // per open container: its limit, 0 for none
+  std::vector<std::string> limit_what_;  // per open container: what its elements are
 };
 
 }  // namespace
@@ -180,13 +206,14 @@ std::string format_number(double value) {
   return s.str();
 }
 
-json parse_json_text(const std::string& text, const std::string& file) {
+json parse_json_text(const std::string& text, const std::string& file,
+                     const std::vector<ArrayLimit>& limits) {
   if (text.size() > kMaxBytes) {
     throw InputError(file, "",
                      "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
                          std::to_string(text.size()) + " bytes)");
   }
-  TrackingSax sax;
+  TrackingSax sax(limits);
   if (json::sax_parse(text, &sax)) return std::move(sax.root);
   if (!sax.error_reason.empty()) throw InputError(file, sax.error_path, sax.error_reason);
   if (sax.error_id == 406) {
@@ -214,10 +241,21 @@ json parse_json_text(const std::string& text, const std::string& file) {
 }  // namespace io_detail
 
 Scene parse_scene_text(const std::string& text, const std::string& file) {
-  return parse_scene_json(io_detail::parse_json_text(text, file), file);
+  // The lists are refused while parsing, so an oversized document costs no more than
+  // its first kMaxSceneObjects entries.
+  static const std::vector<io_detail::ArrayLimit> limits = {
+      {"/objects", static_cast<std::size_t>(kMaxSceneObjects), "objects"},
+      {"/humans", static_cast<std::size_t>(kMaxSceneHumans), "people"}};
+  return parse_scene_json(io_detail::parse_json_text(text, file, limits), file);
 }
 
-Scene read_scene_file(const std::string& path) {
+nlohmann::json parse_json_document(const std::string& text, const std::string& file) {
+  return io_detail::parse_json_text(text, file);
+}
+
+Scene read_scene_file(const std::string& path) { return parse_scene_text(read_input_file(path), path); }
+
+std::string read_input_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -242,10 +280,19 @@ Scene read_scene_file(const std::string& path) {
     text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) throw InputError(path, "", "read error");
-  return parse_scene_text(text, path);
+  if (text.size() > kMaxBytes) {
+    throw InputError(path, "",
+                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB");
+  }
+  return text;
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
+namespace {
+
+// Writes text to a fresh temporary file beside `path` and returns its name; the data are
+// on disk (fsync) before it returns, so a later rename makes it visible whole. On failure
+// nothing is left behind and std::runtime_error names the path.
+std::string stage_text(const std::string& path, const std::string& text) {
   // Unique per process and per call, so concurrent writers never share a temp file.
   static std::atomic<unsigned> counter{0};
   const std::string tmp =
@@ -279,7 +326,36 @@ void write_text_atomic(const std::string& path, const std::string& text) {
     fail("fsync failed", err);
   }
   if (::close(fd) != 0) fail("close failed", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
+  return tmp;
+}
+
+}  // namespace
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = stage_text(path, text);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": rename failed: " + std::strerror(err));
+  }
+}
+
+void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> staged;
+  try {
+    for (const auto& [path, text] : files) staged.push_back(stage_text(path, text));
+  } catch (...) {
+    for (const std::string& tmp : staged) ::unlink(tmp.c_str());
+    throw;
+  }
+  // Every file is on disk; only renames are left, which fail on a vanished folder at most.
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (::rename(staged[i].c_str(), files[i].first.c_str()) != 0) {
+      const int err = errno;
+      for (std::size_t j = i; j < staged.size(); ++j) ::unlink(staged[j].c_str());
+      throw std::runtime_error("cannot write " + files[i].first + ": rename failed: " + std::strerror(err));
+    }
+  }
 }
 
 namespace {

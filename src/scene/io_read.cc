@@ -17,7 +17,6 @@ using io_detail::path_join;
 using nlohmann::json;
 
 constexpr double kRotationTol = 1e-3;
-constexpr int kMaxImageSide = 1 << 20;  // pixels; anything larger is a unit mistake
 
 std::string kind(const json& v) {
   if (v.is_number()) return "a number";
@@ -228,6 +227,10 @@ void read_objects(const Checker& c, const json& doc, Scene* scene, std::set<std:
   const json* list = c.optional(doc, "objects");
   if (list == nullptr) return;
   c.array(*list, "/objects");
+  if (list->size() > static_cast<std::size_t>(kMaxSceneObjects))
+    c.fail("/objects", "more than " + std::to_string(kMaxSceneObjects) + " objects (" +
+                           std::to_string(list->size()) + "); a scene holds at most " +
+                           std::to_string(kMaxSceneObjects));
   const CategoryTable& table = CategoryTable::builtin();
   for (std::size_t i = 0; i < list->size(); ++i) {
     const std::string path = path_join("/objects", i);
@@ -290,6 +293,10 @@ void read_humans(const Checker& c, const json& doc, Scene* scene, std::set<std::
   const json* list = c.optional(doc, "humans");
   if (list == nullptr) return;
   c.array(*list, "/humans");
+  if (list->size() > static_cast<std::size_t>(kMaxSceneHumans))
+    c.fail("/humans", "more than " + std::to_string(kMaxSceneHumans) + " people (" +
+                          std::to_string(list->size()) + "); a scene holds at most " +
+                          std::to_string(kMaxSceneHumans));
   for (std::size_t i = 0; i < list->size(); ++i) {
     const std::string path = path_join("/humans", i);
     const json& e = c.object((*list)[i], path);

@@ -71,6 +71,15 @@ struct HoiRelation {
   std::string object;
 };
 
+// Most objects and people one scene may hold (docs/reliability.md, "Limits"). Real
+// indoor scenes have tens (SUN RGB-D's most crowded frames under a hundred objects);
+// the collision term keeps a table quadratic in the count and eval's matching is cubic,
+// so the bounds keep both small (500^2 pairs, 500^3 ~ 1e8 steps). Readers refuse more.
+constexpr int kMaxSceneObjects = 500;
+constexpr int kMaxSceneHumans = 100;
+// Largest image width or height, in pixels; anything larger is a unit mistake.
+constexpr int kMaxImageSide = 1 << 20;
+
 struct Scene {
   std::optional<ImageInfo> image;
   Camera camera;
