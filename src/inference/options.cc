@@ -213,14 +213,15 @@ void InferOptions::update_from_json(const nlohmann::json& config) {
 }
 
 void InferOptions::update_from_config_text(const std::string& text, const std::string& file) {
-  const nlohmann::json config = parse_json_document(text, file);
-  apply_json(config, [&](const std::string& pointer, const std::string& reason) {
+  apply_json(parse_json_document(text, file), [&](const std::string& pointer, const std::string& reason) {
     throw InputError(file, pointer, reason);
   });
 }
 
 void InferOptions::update_from_config_file(const std::string& path) {
-  update_from_config_text(read_input_file(path), path);
+  apply_json(parse_json_document_file(path), [&](const std::string& pointer, const std::string& reason) {
+    throw InputError(path, pointer, reason);
+  });
 }
 
 nlohmann::json InferOptions::to_json() const {

@@ -48,6 +48,8 @@ Scene parse_scene_json(const nlohmann::json& doc, const std::string& file);
 // line and column). Both throw InputError.
 std::string read_input_file(const std::string& path);
 nlohmann::json parse_json_document(const std::string& text, const std::string& file);
+// A file parsed so as it is read: an input refused early is not read to its end.
+nlohmann::json parse_json_document_file(const std::string& path);
 
 // The scene as a document: `scene.document` with every known field overwritten from
 // the scene (unknown keys kept). Writes pitch and roll beside cam_from_world, and no

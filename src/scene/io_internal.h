@@ -34,6 +34,9 @@ struct ArrayLimit {
 // deeper than kMaxDepth and arrays longer than their limit.
 nlohmann::json parse_json_text(const std::string& text, const std::string& file,
                                const std::vector<ArrayLimit>& limits = {});
+// The same from a file, parsed as it is read (an input refused early is not read to its
+// end); the file's name in messages, file-level problems as read_input_file's.
+nlohmann::json parse_json_file(const std::string& path, const std::vector<ArrayLimit>& limits = {});
 
 // A number for messages: up to 10 significant digits, no trailing zeros.
 std::string format_number(double value);

@@ -206,29 +206,26 @@ std::string format_number(double value) {
   return s.str();
 }
 
-json parse_json_text(const std::string& text, const std::string& file,
-                     const std::vector<ArrayLimit>& limits) {
-  if (text.size() > kMaxBytes) {
-    throw InputError(file, "",
-                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
-                         std::to_string(text.size()) + " bytes)");
-  }
-  TrackingSax sax(limits);
-  if (json::sax_parse(text, &sax)) return std::move(sax.root);
+namespace {
+
+// The InputError for a failed parse; `line_column_at` turns a byte offset into a 1-based
+// line and column (from the text, or by reading a file again up to that offset).
+template <typename LineColumn>
+[[noreturn]] void throw_parse_error(const TrackingSax& sax, const std::string& file,
+                                    LineColumn&& line_column_at) {
   if (!sax.error_reason.empty()) throw InputError(file, sax.error_path, sax.error_reason);
   if (sax.error_id == 406) {
     // nlohmann reports the position after the literal; the message points at its start.
     const std::size_t start =
         sax.error_position - std::min(sax.error_position, sax.error_token.size());
-    const auto [line, column] = line_column(text, start);
+    const auto [line, column] = line_column_at(start);
     throw InputError(file, sax.error_path,
                      "number is not finite: " + sax.error_token +
                          " is too large for a double (line " + std::to_string(line) + ", column " +
                          std::to_string(column) + ")");
   }
   // The parser counts the offending character as read.
-  const auto [line, column] =
-      line_column(text, sax.error_position == 0 ? 0 : sax.error_position - 1);
+  const auto [line, column] = line_column_at(sax.error_position == 0 ? 0 : sax.error_position - 1);
   // Keep nlohmann's description of what it expected, without its own prefix.
   std::string detail = sax.error_what;
   if (auto p = detail.find(": "); p != std::string::npos) detail = detail.substr(p + 2);
@@ -238,24 +235,35 @@ json parse_json_text(const std::string& text, const std::string& file,
   throw InputError(file, "", reason);
 }
 
-}  // namespace io_detail
+// A read-only view of a file's stream buffer that ends after `limit` bytes, so a pipe or
+// special file cannot make the parser read without bound.
+class BoundedBuf : public std::streambuf {
+ public:
+  BoundedBuf(std::streambuf* source, std::size_t limit) : source_(source), left_(limit) {}
+  bool hit_limit() const { return hit_limit_; }
 
-Scene parse_scene_text(const std::string& text, const std::string& file) {
-  // The lists are refused while parsing, so an oversized document costs no more than
-  // its first kMaxSceneObjects entries.
-  static const std::vector<io_detail::ArrayLimit> limits = {
-      {"/objects", static_cast<std::size_t>(kMaxSceneObjects), "objects"},
-      {"/humans", static_cast<std::size_t>(kMaxSceneHumans), "people"}};
-  return parse_scene_json(io_detail::parse_json_text(text, file, limits), file);
-}
+ protected:
+  int_type underflow() override {
+    if (left_ == 0) {
+      if (!traits_type::eq_int_type(source_->sgetc(), traits_type::eof())) hit_limit_ = true;
+      return traits_type::eof();
+    }
+    const std::streamsize n =
+        source_->sgetn(buf_, static_cast<std::streamsize>(std::min(sizeof buf_, left_)));
+    if (n <= 0) return traits_type::eof();
+    left_ -= static_cast<std::size_t>(n);
+    setg(buf_, buf_, buf_ + n);
+    return traits_type::to_int_type(buf_[0]);
+  }
 
-nlohmann::json parse_json_document(const std::string& text, const std::string& file) {
-  return io_detail::parse_json_text(text, file);
-}
+ private:
+  std::streambuf* source_;
+  std::size_t left_;
+  bool hit_limit_ = false;
+  char buf_[1 << 16];
+};
 
-Scene read_scene_file(const std::string& path) { return parse_scene_text(read_input_file(path), path); }
-
-std::string read_input_file(const std::string& path) {
+void check_input_path(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -269,6 +277,77 @@ std::string read_input_file(const std::string& path) {
                            std::to_string(size) + " bytes)");
     }
   }
+}
+
+}  // namespace
+
+json parse_json_text(const std::string& text, const std::string& file,
+                     const std::vector<ArrayLimit>& limits) {
+  if (text.size() > kMaxBytes) {
+    throw InputError(file, "",
+                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
+                         std::to_string(text.size()) + " bytes)");
+  }
+  TrackingSax sax(limits);
+  if (json::sax_parse(text, &sax)) return std::move(sax.root);
+  throw_parse_error(sax, file, [&](std::size_t i) { return line_column(text, i); });
+}
+
+json parse_json_file(const std::string& path, const std::vector<ArrayLimit>& limits) {
+  check_input_path(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  // Parsed as it is read: a document refused early (too deep, too many objects) costs
+  // only the bytes up to the refusal.
+  BoundedBuf bounded(in.rdbuf(), kMaxBytes);
+  std::istream stream(&bounded);
+  TrackingSax sax(limits);
+  const bool ok = json::sax_parse(stream, &sax);
+  if (bounded.hit_limit())
+    throw InputError(path, "", "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB");
+  if (in.bad()) throw InputError(path, "", "read error");
+  if (ok) return std::move(sax.root);
+  // Line and column only matter for the message: read the file again up to the offset.
+  throw_parse_error(sax, path, [&](std::size_t index) {
+    std::ifstream again(path, std::ios::binary);
+    std::string head(index, '\0');
+    again.read(head.data(), static_cast<std::streamsize>(index));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(again.gcount(), 0)));
+    return line_column(head, index);
+  });
+}
+
+}  // namespace io_detail
+
+namespace {
+
+// The lists are refused while parsing, so an oversized document costs no more than its
+// first kMaxSceneObjects entries.
+const std::vector<io_detail::ArrayLimit>& scene_array_limits() {
+  static const std::vector<io_detail::ArrayLimit> limits = {
+      {"/objects", static_cast<std::size_t>(kMaxSceneObjects), "objects"},
+      {"/humans", static_cast<std::size_t>(kMaxSceneHumans), "people"}};
+  return limits;
+}
+
+}  // namespace
+
+Scene parse_scene_text(const std::string& text, const std::string& file) {
+  return parse_scene_json(io_detail::parse_json_text(text, file, scene_array_limits()), file);
+}
+
+nlohmann::json parse_json_document(const std::string& text, const std::string& file) {
+  return io_detail::parse_json_text(text, file);
+}
+
+nlohmann::json parse_json_document_file(const std::string& path) { return io_detail::parse_json_file(path); }
+
+Scene read_scene_file(const std::string& path) {
+  return parse_scene_json(io_detail::parse_json_file(path, scene_array_limits()), path);
+}
+
+std::string read_input_file(const std::string& path) {
+  io_detail::check_input_path(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
   // Read at most one byte past the limit, so a pipe or special file cannot make us
