@@ -169,17 +169,18 @@ TEST(Cli, DeepConfigAndHugeDocumentAreRefused) {
   EXPECT_NE(deep.out.find("deep.json"), std::string::npos);
   EXPECT_NE(deep.out.find("nested deeper than 64"), std::string::npos) << deep.out.substr(0, 500);
 
+  // 200,000 objects (about 6 MB): written as text, as building the JSON value would cost
+  // more than the refusal.
   nlohmann::json doc = nlohmann::json::parse(slurp(demo()));
-  nlohmann::json one = doc["objects"][0];
-  nlohmann::json objects = nlohmann::json::array();
-  for (int i = 0; i < 200000; ++i) {
-    one["id"] = "x" + std::to_string(i);
-    objects.push_back(one);
-  }
-  doc["objects"] = objects;
+  doc.erase("objects");
   doc.erase("relations");
+  std::string text = doc.dump();
+  text.pop_back();  // the closing brace
+  text += ", \"objects\": [";
+  for (int i = 0; i < 200000; ++i) text += std::string(i ? ", " : "") + "{\"id\": \"x" + std::to_string(i) + "\", \"label\": \"chair\"}";
+  text += "]}";
   const fs::path big = dir / "big.json";
-  std::ofstream(big) << doc.dump();
+  std::ofstream(big) << text;
   const Result huge = run("infer " + big.string() + " -o " + out.string());
   EXPECT_EQ(huge.code, 2) << huge.out.substr(0, 500);
   EXPECT_NE(huge.out.find("big.json: /objects: "), std::string::npos) << huge.out.substr(0, 500);
