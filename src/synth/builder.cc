@@ -232,7 +232,9 @@ Scene perturb_scene(const Scene& truth, const PerturbOptions& o) {
   Rng rng(o.seed);
   Scene s = truth;
   auto along = [](const Vec3& p) { return p.norm() > 1e-9 ? Vec3(p.normalized()) : Vec3(0, 1, 0); };
-  auto jitter = [&](double sd) { return normal_vector<Vec3>(rng) * sd; };
+  // Returns a Vec3, not the Eigen expression: that would refer to the temporary vector
+  // after it is gone (found by AddressSanitizer, stack-use-after-scope).
+  auto jitter = [&](double sd) -> Vec3 { return normal_vector<Vec3>(rng) * sd; };
   for (SceneObject& obj : s.objects) {
     if (!obj.box3d) continue;
     YawBox& b = *obj.box3d;
