@@ -79,3 +79,10 @@ if(TARGET _holistic)
       "PYTHONPATH=${HOLISTIC_PYTHON_DIR};HOLISTIC_BIN=$<TARGET_FILE:holistic>;HOLISTIC_SOURCE_DIR=${PROJECT_SOURCE_DIR};HOLISTIC_SHARED_DIR=${HOLISTIC_SHARED_DIR}")
   endforeach()
 endif()
+
+# The fuzz targets' readers on the kept seeds and regression inputs (fuzz/, docs/reliability.md).
+if(TARGET holistic_fuzz_targets)
+  add_executable(fuzz_test fuzz_test.cc)
+  target_link_libraries(fuzz_test PRIVATE holistic_fuzz_targets holistic_test_support GTest::gtest_main)
+  gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "inference/convert.h"
+#include "scene/io.h"
 
 #ifndef HOLISTIC_VERSION
 #define HOLISTIC_VERSION "0.0.0"
@@ -12,16 +13,12 @@ namespace holistic::cli {
 
 bool make_infer_options(const PipelineFlags& f, bool as_run, InferOptions* o, std::string* why) {
   if (f.config.empty()) return make_infer_options(nullptr, "", f, as_run, o, why);
-  std::ifstream in(f.config);
-  if (!in) {
-    *why = f.config + ": cannot open the config file";
-    return false;
-  }
+  // Configs are read as scene documents are: depth, size and duplicate keys checked.
   nlohmann::json config;
   try {
-    config = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    *why = f.config + ": not JSON: " + e.what();
+    config = parse_json_document_file(f.config);
+  } catch (const InputError& e) {
+    *why = e.what();
     return false;
   }
   return make_infer_options(&config, f.config, f, as_run, o, why);

@@ -47,6 +47,8 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
 // does not report at all (duplicate keys) name their JSON path; and stops at kMaxDepth.
 class TrackingSax {
  public:
+  explicit TrackingSax(const std::vector<io_detail::ArrayLimit>& limits) : limits_(limits) {}
+
   json root;
   std::string error_path;    // where parsing stopped
   std::string error_reason;  // set for errors found here rather than by the parser
@@ -120,28 +122,52 @@ class TrackingSax {
     return &slot;
   }
 
+  // False (and the error set) when the innermost container is a limited array that is full.
+  bool room_for_one_more() {
+    if (stack_.empty() || max_size_.back() == 0 || stack_.back()->size() < max_size_.back()) return true;
+    error_path = here();
+    error_reason = "more than " + std::to_string(max_size_.back()) + " " + limit_what_.back() +
+                   "; a document holds at most " + std::to_string(max_size_.back());
+    return false;
+  }
+
   bool add(json&& value) {
+    if (!room_for_one_more()) return false;
     insert(std::move(value));
     return true;
   }
 
   bool open(json&& container) {
+    if (!room_for_one_more()) return false;
     const std::string path = current_child_path();
     if (stack_.size() >= kMaxDepth) {
       error_path = path;
       error_reason = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
       return false;
     }
+    std::size_t max_size = 0;
+    std::string what;
+    if (container.is_array())
+      for (const io_detail::ArrayLimit& l : limits_)
+        if (path == l.path) max_size = l.max_size, what = l.what;
     stack_.push_back(insert(std::move(container)));
     paths_.push_back(path);
+    max_size_.push_back(max_size);
+    limit_what_.push_back(std::move(what));
     return true;
   }
 
   bool close() {
     stack_.pop_back();
     paths_.pop_back();
+    max_size_.pop_back();
+    limit_what_.pop_back();
     return true;
   }
+
+  const std::vector<io_detail::ArrayLimit>& limits_;
+  std::vector<std::size_t> max_size_;    // per open container: its limit, 0 for none
+  std::vector<std::string> limit_what_;  // per open container: what its elements are
 };
 
 }  // namespace
@@ -180,28 +206,26 @@ std::string format_number(double value) {
   return s.str();
 }
 
-json parse_json_text(const std::string& text, const std::string& file) {
-  if (text.size() > kMaxBytes) {
-    throw InputError(file, "",
-                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
-                         std::to_string(text.size()) + " bytes)");
-  }
-  TrackingSax sax;
-  if (json::sax_parse(text, &sax)) return std::move(sax.root);
+namespace {
+
+// The InputError for a failed parse; `line_column_at` turns a byte offset into a 1-based
+// line and column (from the text, or by reading a file again up to that offset).
+template <typename LineColumn>
+[[noreturn]] void throw_parse_error(const TrackingSax& sax, const std::string& file,
+                                    LineColumn&& line_column_at) {
   if (!sax.error_reason.empty()) throw InputError(file, sax.error_path, sax.error_reason);
   if (sax.error_id == 406) {
     // nlohmann reports the position after the literal; the message points at its start.
     const std::size_t start =
         sax.error_position - std::min(sax.error_position, sax.error_token.size());
-    const auto [line, column] = line_column(text, start);
+    const auto [line, column] = line_column_at(start);
     throw InputError(file, sax.error_path,
                      "number is not finite: " + sax.error_token +
                          " is too large for a double (line " + std::to_string(line) + ", column " +
                          std::to_string(column) + ")");
   }
   // The parser counts the offending character as read.
-  const auto [line, column] =
-      line_column(text, sax.error_position == 0 ? 0 : sax.error_position - 1);
+  const auto [line, column] = line_column_at(sax.error_position == 0 ? 0 : sax.error_position - 1);
   // Keep nlohmann's description of what it expected, without its own prefix.
   std::string detail = sax.error_what;
   if (auto p = detail.find(": "); p != std::string::npos) detail = detail.substr(p + 2);
@@ -211,13 +235,35 @@ json parse_json_text(const std::string& text, const std::string& file) {
   throw InputError(file, "", reason);
 }
 
-}  // namespace io_detail
+// A read-only view of a file's stream buffer that ends after `limit` bytes, so a pipe or
+// special file cannot make the parser read without bound.
+class BoundedBuf : public std::streambuf {
+ public:
+  BoundedBuf(std::streambuf* source, std::size_t limit) : source_(source), left_(limit) {}
+  bool hit_limit() const { return hit_limit_; }
 
-Scene parse_scene_text(const std::string& text, const std::string& file) {
-  return parse_scene_json(io_detail::parse_json_text(text, file), file);
-}
+ protected:
+  int_type underflow() override {
+    if (left_ == 0) {
+      if (!traits_type::eq_int_type(source_->sgetc(), traits_type::eof())) hit_limit_ = true;
+      return traits_type::eof();
+    }
+    const std::streamsize n =
+        source_->sgetn(buf_, static_cast<std::streamsize>(std::min(sizeof buf_, left_)));
+    if (n <= 0) return traits_type::eof();
+    left_ -= static_cast<std::size_t>(n);
+    setg(buf_, buf_, buf_ + n);
+    return traits_type::to_int_type(buf_[0]);
+  }
 
-Scene read_scene_file(const std::string& path) {
+ private:
+  std::streambuf* source_;
+  std::size_t left_;
+  bool hit_limit_ = false;
+  char buf_[1 << 16];
+};
+
+void check_input_path(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -231,6 +277,77 @@ Scene read_scene_file(const std::string& path) {
                            std::to_string(size) + " bytes)");
     }
   }
+}
+
+}  // namespace
+
+json parse_json_text(const std::string& text, const std::string& file,
+                     const std::vector<ArrayLimit>& limits) {
+  if (text.size() > kMaxBytes) {
+    throw InputError(file, "",
+                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB (" +
+                         std::to_string(text.size()) + " bytes)");
+  }
+  TrackingSax sax(limits);
+  if (json::sax_parse(text, &sax)) return std::move(sax.root);
+  throw_parse_error(sax, file, [&](std::size_t i) { return line_column(text, i); });
+}
+
+json parse_json_file(const std::string& path, const std::vector<ArrayLimit>& limits) {
+  check_input_path(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  // Parsed as it is read: a document refused early (too deep, too many objects) costs
+  // only the bytes up to the refusal.
+  BoundedBuf bounded(in.rdbuf(), kMaxBytes);
+  std::istream stream(&bounded);
+  TrackingSax sax(limits);
+  const bool ok = json::sax_parse(stream, &sax);
+  if (bounded.hit_limit())
+    throw InputError(path, "", "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB");
+  if (in.bad()) throw InputError(path, "", "read error");
+  if (ok) return std::move(sax.root);
+  // Line and column only matter for the message: read the file again up to the offset.
+  throw_parse_error(sax, path, [&](std::size_t index) {
+    std::ifstream again(path, std::ios::binary);
+    std::string head(index, '\0');
+    again.read(head.data(), static_cast<std::streamsize>(index));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(again.gcount(), 0)));
+    return line_column(head, index);
+  });
+}
+
+}  // namespace io_detail
+
+namespace {
+
+// The lists are refused while parsing, so an oversized document costs no more than its
+// first kMaxSceneObjects entries.
+const std::vector<io_detail::ArrayLimit>& scene_array_limits() {
+  static const std::vector<io_detail::ArrayLimit> limits = {
+      {"/objects", static_cast<std::size_t>(kMaxSceneObjects), "objects"},
+      {"/humans", static_cast<std::size_t>(kMaxSceneHumans), "people"}};
+  return limits;
+}
+
+}  // namespace
+
+Scene parse_scene_text(const std::string& text, const std::string& file) {
+  return parse_scene_json(io_detail::parse_json_text(text, file, scene_array_limits()), file);
+}
+
+nlohmann::json parse_json_document(const std::string& text, const std::string& file) {
+  return io_detail::parse_json_text(text, file);
+}
+
+nlohmann::json parse_json_document_file(const std::string& path) { return io_detail::parse_json_file(path); }
+
+Scene read_scene_file(const std::string& path) {
+  return parse_scene_json(io_detail::parse_json_file(path, scene_array_limits()), path);
+}
+
+std::string read_input_file(const std::string& path) {
+  io_detail::check_input_path(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
   // Read at most one byte past the limit, so a pipe or special file cannot make us
@@ -242,10 +359,19 @@ Scene read_scene_file(const std::string& path) {
     text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) throw InputError(path, "", "read error");
-  return parse_scene_text(text, path);
+  if (text.size() > kMaxBytes) {
+    throw InputError(path, "",
+                     "input is larger than " + std::to_string(kMaxBytes >> 20) + " MiB");
+  }
+  return text;
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
+namespace {
+
+// Writes text to a fresh temporary file beside `path` and returns its name; the data are
+// on disk (fsync) before it returns, so a later rename makes it visible whole. On failure
+// nothing is left behind and std::runtime_error names the path.
+std::string stage_text(const std::string& path, const std::string& text) {
   // Unique per process and per call, so concurrent writers never share a temp file.
   static std::atomic<unsigned> counter{0};
   const std::string tmp =
@@ -279,7 +405,36 @@ void write_text_atomic(const std::string& path, const std::string& text) {
     fail("fsync failed", err);
   }
   if (::close(fd) != 0) fail("close failed", errno);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed", errno);
+  return tmp;
+}
+
+}  // namespace
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = stage_text(path, text);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": rename failed: " + std::strerror(err));
+  }
+}
+
+void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> staged;
+  try {
+    for (const auto& [path, text] : files) staged.push_back(stage_text(path, text));
+  } catch (...) {
+    for (const std::string& tmp : staged) ::unlink(tmp.c_str());
+    throw;
+  }
+  // Every file is on disk; only renames are left, which fail on a vanished folder at most.
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (::rename(staged[i].c_str(), files[i].first.c_str()) != 0) {
+      const int err = errno;
+      for (std::size_t j = i; j < staged.size(); ++j) ::unlink(staged[j].c_str());
+      throw std::runtime_error("cannot write " + files[i].first + ": rename failed: " + std::strerror(err));
+    }
+  }
 }
 
 namespace {
