@@ -35,6 +35,9 @@ inline void add_import_options(CLI::App& app, const std::shared_ptr<ImportArgs>&
   app.add_option("--fov", o.default_fov_deg,
                  "Field of view (degrees, longer side) assumed when no K is given (default 60)");
   app.add_option("--min-score", o.min_score, "Drop detections below this score (default 0.3)");
+  app.add_flag("--keep-structure", o.keep_structure,
+               "Keep detections labelled void, otherstructure, wall, floor or ceiling as objects of unknown "
+               "category (by default they are left out: they are room structure or unlabelled, not objects)");
 }
 
 // Completes the options after parsing; false with a reason on bad values.

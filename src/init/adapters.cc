@@ -77,6 +77,14 @@ void Gathered::add_object(const std::string& class_name, Rect2 box, double score
   bool known = false;
   Object o;
   o.label = canonical_label(class_name, &known);
+  if (!known && is_structure_label(o.label) && !keep_structure) {
+    warn(where + ": \"" + class_name + "\" is room structure or unlabelled, not an object; left out (--keep-structure keeps it)");
+    return;
+  }
+  if (!known && (o.label == "person" || o.label == "people")) {
+    warn(where + ": a \"" + class_name + "\" box is a person, not furniture: people come from keypoints; left out");
+    return;
+  }
   if (!known) warn(where + ": unknown category \"" + class_name + "\"; kept with the generic prior");
   o.detector_label = class_name;
   o.box = box;
@@ -178,6 +186,14 @@ Mat3 parse_matrix_text(std::string text, const std::string& path) {
   Mat3 m;
   for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = v[i];
   return m;
+}
+
+bool is_structure_label(const std::string& label) {
+  static const char* const kStructure[] = {"void", "otherstructure", "other_structure", "wall", "walls",
+                                           "floor", "ceiling", "unlabeled", "unlabelled"};
+  for (const char* s : kStructure)
+    if (label == s) return true;
+  return false;
 }
 
 std::string canonical_label(const std::string& name, bool* known) {
@@ -323,6 +339,7 @@ Scene import_observations(const ImportOptions& o, const std::string& output_dir,
   if (!o.validate(&why)) throw InputError("options", "", why);
   Gathered g;
   g.report = report;
+  g.keep_structure = o.keep_structure;
   if (!o.intrinsics_file.empty()) {
     g.K = read_matrix_text(o.intrinsics_file);
     g.K_source = o.intrinsics_file;

@@ -44,6 +44,10 @@ struct ImportOptions {
   std::string coco_json;
   std::optional<long long> coco_image_id;  // which image of a multi-image COCO file
   double min_score = 0.3;        // detections (COCO, OpenPose people) below this are dropped
+  // Detections labelled as room structure or as nothing (NYU's and SUN RGB-D's void,
+  // otherstructure, wall, floor, ceiling) are not objects: left out, with a warning, unless
+  // this is set (then kept with the generic prior).
+  bool keep_structure = false;
   std::string sunrgbd_calib, sunrgbd_label;
   bool sunrgbd_rotation = false; // keep the calib's Rtilt as the camera rotation
   std::string image;             // image file: its size (and image.path)
@@ -91,5 +95,8 @@ Mat3 parse_matrix_text(std::string text, const std::string& file);
 // Object label for a detector's class name: the category's own name when the table
 // knows it (e.g. "couch" -> "sofa"), else the name lower-cased with spaces as '_'.
 std::string canonical_label(const std::string& name, bool* known);
+// True for a canonical label (canonical_label's spelling) that names room structure or no
+// object at all: void, otherstructure, wall, floor, ceiling, unlabelled.
+bool is_structure_label(const std::string& label);
 
 }  // namespace holistic

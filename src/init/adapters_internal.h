@@ -31,6 +31,7 @@ struct Gathered {
   std::vector<Object> objects;
   std::vector<Human> humans;
   ImportReport* report = nullptr;
+  bool keep_structure = false;  // ImportOptions::keep_structure
 
   // Adds a detection (warns and skips a degenerate box); `file` and `path` (a JSON path
   // or a line) name where it came from. Past kMaxSceneObjects objects or
