@@ -14,27 +14,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "process_run.h"
 #include "shared_data.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = holistic::testing::ProcessResult;
 
 Result run_in(const std::string& prefix, const std::string& args) {
-  const std::string cmd = prefix + std::string(HOLISTIC_BIN) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return holistic::testing::run_process(prefix, HOLISTIC_BIN, args);
 }
 
 Result run(const std::string& args) { return run_in("", args); }

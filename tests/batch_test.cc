@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "batch/batch.h"
+#include "process_run.h"
 #include "scene/io.h"
 #include "shared_data.h"
 
@@ -30,22 +31,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = testing::ProcessResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(HOLISTIC_BIN) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result run(const std::string& args) { return testing::run_process("", HOLISTIC_BIN, args); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
