@@ -20,24 +20,22 @@ np = _LazyNumpy()
 JOINTS = 17  # the Human3.6M order of joints3d (docs/scene-format.md)
 
 
+def _find(items, key, what):
+    """An entry of a scene list by index or by id."""
+    if isinstance(key, int):
+        return items[key]
+    for item in items:
+        if item.get("id") == key:
+            return item
+    raise KeyError(f"no {what} with id {key!r}")
+
+
 def _human(scene, human):
-    humans = scene.get("humans", [])
-    if isinstance(human, int):
-        return humans[human]
-    for h in humans:
-        if h.get("id") == human:
-            return h
-    raise KeyError(f"no human with id {human!r}")
+    return _find(scene.get("humans", []), human, "human")
 
 
 def _object(scene, obj):
-    objects = scene.get("objects", [])
-    if isinstance(obj, int):
-        return objects[obj]
-    for o in objects:
-        if o.get("id") == obj:
-            return o
-    raise KeyError(f"no object with id {obj!r}")
+    return _find(scene.get("objects", []), obj, "object")
 
 
 def joints(scene, human):
