@@ -271,6 +271,33 @@ TEST(Cli, ImportReadsABmpSizeThroughTheImageModule) {
   fs::remove_all(dir);
 }
 
+// The image's lines as a camera cue: used by default where the image is, recorded in
+// meta.init.camera.lines, and off on request; "on" without an image is bad input.
+TEST(Cli, LinesCueFromTheImageIsRecordedAndOptional) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = temp_dir();
+  const std::string label = (holistic::testing::shared_dir() / "data/sunrgbd-samples/label/000001.txt").string();
+  const Result on = run("init " + label + " -o " + (dir / "on.json").string() + " -q");
+  ASSERT_EQ(on.code, 0) << on.out;
+  const nlohmann::json cam = nlohmann::json::parse(slurp(dir / "on.json"))["meta"]["init"]["camera"];
+  ASSERT_TRUE(cam.contains("lines")) << cam.dump();
+  EXPECT_EQ(cam["lines"]["found"], true);
+  EXPECT_EQ(cam["lines"]["source"], "lsd");
+  EXPECT_GT(cam["lines"]["vertical_segments"].get<int>(), 10);
+  const Result off = run("init " + label + " -o " + (dir / "off.json").string() + " -q --lines off");
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_FALSE(nlohmann::json::parse(slurp(dir / "off.json"))["meta"]["init"]["camera"].contains("lines"));
+  // The demo's observations name no image.
+  const std::string obs = (holistic::testing::source_dir() / "examples/demo/observations.json").string();
+  const Result none = run("init " + obs + " -o " + (dir / "none.json").string() + " -q --lines on");
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_NE(none.out.find("--lines"), std::string::npos) << none.out;
+  EXPECT_FALSE(fs::exists(dir / "none.json"));
+  const Result bad = run("init " + obs + " -o " + (dir / "none.json").string() + " -q --lines maybe");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  fs::remove_all(dir);
+}
+
 // `holistic train priors` from the repository's data/: --check agrees with the shipped
 // tables, -o writes the same bytes, and a missing data folder exits 2 naming it, writing
 // nothing.

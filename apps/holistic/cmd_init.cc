@@ -40,7 +40,14 @@ int run_init(const InitArgs& a) {
     std::cerr << "holistic init: " << why << "\n";
     return kExitBadInput;
   }
-  InitResult result = init_scene(obs, options);
+  ImageCues cues;
+  try {
+    cues = image_cues(obs, a.output, a.import->lines);
+  } catch (const InputError& e) {
+    std::cerr << "holistic init: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  InitResult result = init_scene(obs, options, cues);
   result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
   try {
     write_scene_file(a.output, result.scene);

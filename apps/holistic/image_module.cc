@@ -97,6 +97,23 @@ RenderOutcome render_via_module(const RenderCall& call) {
   return o;
 }
 
+bool line_segments_via_module(const std::string& path, std::vector<LineSegment>* segments, int* width,
+                              int* height, std::string* why) {
+  const HolisticImagesApi* api = image_module(why);
+  if (!api) return false;
+  double* xy = nullptr;
+  int count = 0;
+  if (!api->line_segments(path.c_str(), &xy, &count, width, height)) {
+    if (why) *why = "cannot read the image " + path;
+    return false;
+  }
+  segments->resize(count);
+  for (int i = 0; i < count; ++i)
+    (*segments)[i] = {Vec2(xy[4 * i], xy[4 * i + 1]), Vec2(xy[4 * i + 2], xy[4 * i + 3])};
+  api->free_numbers(xy);
+  return true;
+}
+
 bool image_size_via_module(const std::string& path, int* width, int* height) {
   const HolisticImagesApi* api = image_module(nullptr);
   return api && api->image_size(path.c_str(), width, height) != 0;

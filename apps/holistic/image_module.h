@@ -11,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "init/manhattan.h"
+
 extern "C" {
 
 // Bumped whenever a function below changes; the loader refuses another version.
-constexpr int kHolisticImagesAbi = 1;
+constexpr int kHolisticImagesAbi = 2;
 
 struct HolisticImagesApi {
   int abi_version;
@@ -26,6 +28,11 @@ struct HolisticImagesApi {
   // Image size of any format OpenCV reads; 0 when it cannot.
   int (*image_size)(const char* path, int* width, int* height);
   void (*free_text)(char* text);
+  // Straight line segments of the image (OpenCV's LSD on its grey levels): *count of
+  // them as x1, y1, x2, y2 (pixels) in *xy, to be released with free_numbers, and the
+  // image size. Returns 1, or 0 when the image cannot be read.
+  int (*line_segments)(const char* path, double** xy, int* count, int* width, int* height);
+  void (*free_numbers)(double* numbers);
 };
 
 // The module's one exported symbol.
@@ -50,6 +57,11 @@ struct RenderOutcome {
 };
 // render::render_to_folder through the module; a missing module is code 1 with the reason.
 RenderOutcome render_via_module(const RenderCall& call);
+
+// The image's line segments through the module (init/manhattan.h takes them); false
+// with the reason when the module is missing or cannot read the image.
+bool line_segments_via_module(const std::string& path, std::vector<LineSegment>* segments, int* width,
+                              int* height, std::string* why);
 
 // Image size through the module (for the import adapters' formats other than JPEG and
 // PNG); false when the module is missing or cannot read the file.

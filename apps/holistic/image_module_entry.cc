@@ -2,11 +2,14 @@
 // and OpenCV; the `holistic` binary itself links neither.
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
+#include <vector>
 #include <exception>
 #include <string>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "image_module.h"
 #include "render/render.h"
@@ -62,7 +65,36 @@ int image_size(const char* path, int* width, int* height) {
 
 void free_text(char* text) { std::free(text); }
 
-const HolisticImagesApi kApi{kHolisticImagesAbi, &render_to_folder, &image_size, &free_text};
+int line_segments(const char* path, double** xy, int* count, int* width, int* height) {
+  *xy = nullptr;
+  *count = 0;
+  try {
+    const cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (grey.empty()) return 0;
+    *width = grey.cols;
+    *height = grey.rows;
+    // LSD's defaults (scale 0.8, its a contrario threshold) find a few hundred segments in
+    // an indoor photo; the standard refinement splits lines bent by lens distortion.
+    cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_STD);
+    std::vector<cv::Vec4f> lines;
+    lsd->detect(grey, lines);
+    *xy = static_cast<double*>(std::malloc(sizeof(double) * 4 * std::max<size_t>(lines.size(), 1)));
+    if (!*xy) return 0;
+    for (size_t i = 0; i < lines.size(); ++i)
+      for (int k = 0; k < 4; ++k) (*xy)[4 * i + k] = lines[i][k];
+    *count = static_cast<int>(lines.size());
+    return 1;
+  } catch (const std::exception&) {
+    std::free(*xy);
+    *xy = nullptr;
+    return 0;
+  }
+}
+
+void free_numbers(double* numbers) { std::free(numbers); }
+
+const HolisticImagesApi kApi{kHolisticImagesAbi, &render_to_folder, &image_size, &free_text, &line_segments,
+                             &free_numbers};
 
 }  // namespace
 

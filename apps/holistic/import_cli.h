@@ -17,6 +17,9 @@ struct ImportArgs {
   ImportOptions options;
   std::string size;  // "WxH"
   long long coco_image_id = -1;
+  // The image's straight lines as a camera cue (init/manhattan.h): "auto" (when the
+  // observations' image file is there), "on" (it must be) or "off".
+  std::string lines = "auto";
 };
 
 inline void add_import_options(CLI::App& app, const std::shared_ptr<ImportArgs>& a) {
@@ -35,6 +38,10 @@ inline void add_import_options(CLI::App& app, const std::shared_ptr<ImportArgs>&
   app.add_option("--fov", o.default_fov_deg,
                  "Field of view (degrees, longer side) assumed when no K is given (default 60)");
   app.add_option("--min-score", o.min_score, "Drop detections below this score (default 0.3)");
+  app.add_option("--lines", a->lines,
+                 "The image's straight lines as a camera cue (pitch, roll, the room's yaw): auto (default: "
+                 "when the image file is there), on (the image must be readable) or off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_flag("--keep-structure", o.keep_structure,
                "Keep detections labelled void, otherstructure, wall, floor or ceiling as objects of unknown "
                "category (by default they are left out: they are room structure or unlabelled, not objects)");

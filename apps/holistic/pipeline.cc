@@ -1,7 +1,9 @@
 #include "pipeline.h"
 
+#include <filesystem>
 #include <fstream>
 
+#include "image_module.h"
 #include "inference/convert.h"
 #include "scene/io.h"
 
@@ -102,11 +104,42 @@ InferResult infer_file(const std::string& input, const InferOptions& options) {
   return result;
 }
 
+ImageCues image_cues(const Scene& obs, const std::string& output, const std::string& mode) {
+  namespace fs = std::filesystem;
+  ImageCues cues;
+  if (mode == "off") return cues;
+  const bool required = mode == "on";
+  if (!obs.image || obs.image->path.empty()) {
+    if (required) throw InputError("--lines", "", "on, but the observations name no image (image.path)");
+    return cues;
+  }
+  fs::path image(obs.image->path);
+  if (image.is_relative()) image = fs::path(folder_of(output)) / image;
+  std::error_code ec;
+  if (!fs::exists(image, ec)) {
+    if (required) throw InputError(image.string(), "", "--lines on, but the image is not there");
+    return cues;
+  }
+  std::vector<LineSegment> segments;
+  int width = 0, height = 0;
+  std::string why;
+  if (!line_segments_via_module(image.string(), &segments, &width, &height, &why))
+    throw InputError(image.string(), "", "the image's lines (--lines " + mode + "): " + why);
+  if (width != obs.image->width || height != obs.image->height)
+    throw InputError(image.string(), "",
+                     "the image is " + std::to_string(width) + "x" + std::to_string(height) +
+                         " pixels, the observations say " + std::to_string(obs.image->width) + "x" +
+                         std::to_string(obs.image->height) + " (--lines off ignores the image)");
+  cues.line_segments = std::move(segments);
+  cues.line_source = "lsd";
+  return cues;
+}
+
 RunResult run_file(const std::string& input, const std::string& output, ImportArgs* import,
                    const SceneInitOptions& init_options, const InferOptions& infer_options,
                    ImportReport* imported) {
   const Scene obs = load_observations(input, import, output, imported);
-  RunResult result = init_and_infer(obs, init_options, infer_options);
+  RunResult result = init_and_infer(obs, init_options, infer_options, image_cues(obs, output, import->lines));
   result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
   result.initial.meta["tool"] = "holistic " HOLISTIC_VERSION;
   return result;

@@ -35,6 +35,12 @@ bool make_infer_options(const nlohmann::json* config, const std::string& config_
 // Throws InputError (bad document) and SceneNotReady (nothing to infer from).
 InferResult infer_file(const std::string& input, const InferOptions& options);
 
+// The image cues init takes (init/scene_init.h ImageCues): the line segments of the
+// observations' image (image.path, relative to the folder of `output`), detected by the
+// image module, when `mode` is "on", or "auto" and the image file exists. Throws
+// InputError when "on" and the image cannot be read.
+ImageCues image_cues(const Scene& observations, const std::string& output, const std::string& mode);
+
 // `holistic run INPUT -o OUTPUT` (OUTPUT: where image.path will be relative to): the
 // observations loaded (a document, a Total3D folder, an adapter's file), init, infer,
 // stamped. Throws InputError.

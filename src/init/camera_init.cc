@@ -199,7 +199,7 @@ class Objective {
     }
     *height = std::exp(l);
     const double dp = (pitch - o_.pitch_prior_mean_rad) / o_.pitch_prior_std_rad;
-    const double dr = roll / o_.roll_prior_std_rad;
+    const double dr = (roll - o_.roll_prior_mean_rad) / o_.roll_prior_std_rad;
     return data_energy(*height) + 0.5 * (dp * dp + dr * dr);
   }
 
@@ -255,6 +255,8 @@ bool CameraInitOptions::validate(std::string* error) const {
   if (!(pitch_prior_std_rad > 0 && roll_prior_std_rad > 0 && height_prior_std_m > 0))
     return fail("prior spreads must be positive");
   if (!(height_prior_mean_m > 0)) return fail("height_prior_mean_m must be positive");
+  if (!(std::abs(pitch_prior_mean_rad) < M_PI / 2 && std::abs(roll_prior_mean_rad) < M_PI / 2))
+    return fail("prior means must lie within (-90, 90) degrees");
   if (!(pitch_min_rad < pitch_max_rad)) return fail("need pitch_min_rad < pitch_max_rad");
   if (!(pitch_min_rad > -M_PI / 2 && pitch_max_rad < M_PI / 2))
     return fail("the pitch range must lie within (-90, 90) degrees");
@@ -303,7 +305,7 @@ CameraEstimate estimate_camera(const Scene& scene, const CameraInitOptions& o) {
   for (const HeightEvidence& e : est.evidence) (e.human ? est.evidence_humans : est.evidence_objects)++;
   const bool fixed_rotation = scene.has_rotation;
   const bool fixed_height = scene.layout.has_value() || o.known_height_m > 0;
-  double pitch = o.pitch_prior_mean_rad, roll = 0.0, height = o.height_prior_mean_m;
+  double pitch = o.pitch_prior_mean_rad, roll = o.roll_prior_mean_rad, height = o.height_prior_mean_m;
   if (fixed_rotation) pitch_roll_from_cam_from_world(scene.camera.cam_from_world, &pitch, &roll);
   if (fixed_height) height = scene.layout ? -scene.layout->bottom_z() : o.known_height_m;
   Objective f(est.evidence, scene.camera.K, o);

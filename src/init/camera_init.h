@@ -29,6 +29,8 @@ struct CameraInitOptions {
   double pitch_prior_mean_rad = -10.0 * M_PI / 180.0;
   double pitch_prior_std_rad = 20.0 * M_PI / 180.0;
   double roll_prior_std_rad = 5.0 * M_PI / 180.0;
+  // The image's lines (init/manhattan.h) replace the means and spreads with their own.
+  double roll_prior_mean_rad = 0.0;
   double height_prior_mean_m = 1.3;
   double height_prior_std_m = 0.4;
   // Search range and resolution.

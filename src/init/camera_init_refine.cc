@@ -59,7 +59,7 @@ class RefineObjective {
       sum += p.weight * camera_detail::cauchy(std::isfinite(r) ? r : 3.0 * o_.robust_scale, o_.robust_scale);
     }
     const double dp = (pitch - o_.pitch_prior_mean_rad) / o_.pitch_prior_std_rad;
-    const double dr = roll / o_.roll_prior_std_rad;
+    const double dr = (roll - o_.roll_prior_mean_rad) / o_.roll_prior_std_rad;
     const double dh = (h - o_.height_prior_mean_m) / o_.height_prior_std_m;
     return sum + 0.5 * (dp * dp + dr * dr + dh * dh);
   }

@@ -58,6 +58,7 @@ bool LayoutInitOptions::validate(std::string* error) const {
   if (!(min_side_m > 0 && height_m > 0)) return fail("room sizes must be positive");
   if (!(max_view_floor_m >= 0)) return fail("max_view_floor_m must be non-negative");
   if (!(min_alignment >= 0 && min_alignment <= 1)) return fail("min_alignment must be in [0, 1]");
+  if (std::isinf(room_yaw_rad)) return fail("room_yaw_rad must be finite (or NaN: none)");
   return true;
 }
 
@@ -73,6 +74,7 @@ YawBox init_layout(const Scene& scene, double floor_z, const std::vector<int>& w
   double alignment = 0;
   double yaw = dominant_yaw(scene, &alignment);
   if (alignment < o.min_alignment) yaw = 0.0;
+  if (std::isfinite(o.room_yaw_rad)) yaw = o.room_yaw_rad;
   rep.yaw_rad = yaw;
   rep.alignment = alignment;
 

@@ -8,6 +8,7 @@
 // Frames and units: the scene format's world frame (metres, radians).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct LayoutInitOptions {
   // Turn the room to the furniture only when their directions (modulo 90 degrees) agree
   // at least this much (resultant length in [0, 1]); else the room faces the camera.
   double min_alignment = 0.3;
+  // The room direction when known (the image's Manhattan frame): used as it is. NaN: none.
+  double room_yaw_rad = NAN;
 
   bool validate(std::string* error) const;
 };

@@ -40,6 +40,7 @@ class ObjectPlacer {
       else if (obj.bbox2d) fit_[i] = true;
     }
     for (const SupportRelation& r : s_.support) given_parent_[r.child] = r.parent;
+    if (std::isfinite(o.room_yaw_rad) && o.manhattan_weight > 0) room_yaw_ = o.room_yaw_rad;
   }
 
   void run(ObjectInitReport* report) {
@@ -62,8 +63,8 @@ class ObjectPlacer {
     // cannot tell apart are settled in its favour.
     double alignment = 0;
     const double yaw = dominant_yaw(&alignment);
-    if (o_.manhattan_weight > 0 && alignment >= o_.min_alignment) {
-      room_yaw_ = yaw;
+    if (o_.manhattan_weight > 0 && (room_yaw_ || alignment >= o_.min_alignment)) {
+      if (!std::isfinite(o_.room_yaw_rad)) room_yaw_ = yaw;
       for (int i = 0; i < n; ++i)
         if (fit_[i]) realign(i);
     }

@@ -12,6 +12,7 @@
 // origin, z up); pixels for detections.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct ObjectInitOptions {
   // placed furniture agrees on a room direction (resultant length >= min_alignment).
   double manhattan_weight = 1.0;
   double min_alignment = 0.3;
+  // The room direction when known beforehand (the image's Manhattan frame,
+  // init/manhattan.h): used from the start, instead of the furniture's vote. NaN: none.
+  double room_yaw_rad = NAN;
   // How sharply an object's yaw profile votes for the room direction: hypotheses within
   // this much of its best cost count about as much as the best.
   double yaw_vote_temperature = 0.05;

@@ -198,6 +198,7 @@ bool ObjectInitOptions::validate(std::string* error) const {
   if (!(occlusion_penalty >= 0 && hidden_bottom_penalty >= 0)) return fail("penalties must be non-negative");
 
   if (!(min_alignment >= 0 && min_alignment <= 1)) return fail("min_alignment must be in [0, 1]");
+  if (std::isinf(room_yaw_rad)) return fail("room_yaw_rad must be finite (or NaN: none)");
   return true;
 }
 

@@ -96,6 +96,10 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0) {
 bool SceneInitOptions::validate(std::string* error) const {
   if (!camera.validate(error) || !objects.validate(error) || !layout.validate(error)) return false;
   std::string why;
+  if (!lines.validate(&why)) {
+    if (error) *error = "lines: " + why;
+    return false;
+  }
   if (!humans.validate(&why)) {
     if (error) *error = "human init: " + why;
     return false;
@@ -115,7 +119,7 @@ bool SceneInitOptions::validate(std::string* error) const {
   return true;
 }
 
-InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
+InitResult init_scene(const Scene& observations, const SceneInitOptions& o, const ImageCues& cues) {
   std::string why;
   if (!o.validate(&why)) throw std::invalid_argument(why);
   const auto t0 = std::chrono::steady_clock::now();
@@ -130,8 +134,35 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
   InitReport& rep = result.report;
   s = observations;
 
+  // 0. The image's lines: a Manhattan frame sets the priors of the camera's pitch and
+  //    roll (they are sharper than the floor evidence: docs/photo.md) and the room's yaw.
+  CameraInitOptions camera_options = o.camera;
+  ObjectInitOptions object_options = o.objects;
+  LayoutInitOptions layout_options = o.layout;
+  if (cues.line_segments) {
+    rep.line_source = cues.line_source;
+    ManhattanFrame f;
+    if (!s.image || s.image->width <= 0 || s.image->height <= 0)
+      f.why = "the document gives no image size";
+    else
+      f = estimate_manhattan_frame(*cues.line_segments, s.camera.K, s.image->width, s.image->height, o.lines);
+    if (f.found) {
+      if (!s.has_rotation) {
+        camera_options.pitch_prior_mean_rad = f.pitch_rad;
+        camera_options.roll_prior_mean_rad = f.roll_rad;
+        camera_options.pitch_prior_std_rad = camera_options.roll_prior_std_rad = o.lines.angle_std_rad;
+      }
+      object_options.room_yaw_rad = layout_options.room_yaw_rad = f.room_yaw_rad;
+    } else {
+      rep.warnings.push_back("camera: the image's lines give no room frame (" + f.why +
+                             "); the camera comes from the floor evidence alone");
+    }
+    f.assignment.clear();  // per-segment labels are for pictures, not the report
+    rep.lines = std::move(f);
+  }
+
   // 1. Camera.
-  rep.camera = estimate_camera(s, o.camera);
+  rep.camera = estimate_camera(s, camera_options);
   if (!s.has_rotation) {
     s.camera.cam_from_world = cam_from_world_from_pitch_roll(rep.camera.pitch_rad, rep.camera.roll_rad);
     s.has_rotation = true;
@@ -145,20 +176,20 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
 
   // 2. Objects; with them placed, the camera again from their full fits, and the
   //    objects again on the refined floor.
-  rep.objects = init_objects(&s, floor_z, o.objects);
+  rep.objects = init_objects(&s, floor_z, object_options);
   rep.objects_ms += lap();
-  if (rep.camera.source == "estimated" && o.camera.refine_with_objects) {
+  if (rep.camera.source == "estimated" && camera_options.refine_with_objects) {
     std::vector<int> on_floor;
     for (size_t i = 0; i < rep.objects.objects.size(); ++i)
       if (rep.objects.objects[i].placed && rep.objects.objects[i].parent == "floor")
         on_floor.push_back(static_cast<int>(i));
-    rep.camera = refine_camera(s, rep.camera, on_floor, o.camera, o.objects);
+    rep.camera = refine_camera(s, rep.camera, on_floor, camera_options, object_options);
     rep.camera_ms += lap();
     if (rep.camera.refined) {
       s.objects = observations.objects;
       s.camera.cam_from_world = cam_from_world_from_pitch_roll(rep.camera.pitch_rad, rep.camera.roll_rad);
       floor_z = s.layout ? s.layout->bottom_z() : -rep.camera.height_m;
-      rep.objects = init_objects(&s, floor_z, o.objects);
+      rep.objects = init_objects(&s, floor_z, object_options);
       rep.objects_ms += lap();
     }
   }
@@ -197,7 +228,7 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
   std::vector<int> on_wall;
   for (size_t i = 0; i < rep.objects.objects.size(); ++i)
     if (rep.objects.objects[i].parent == "wall") on_wall.push_back(static_cast<int>(i));
-  s.layout = init_layout(s, floor_z, on_wall, o.layout, &rep.layout);
+  s.layout = init_layout(s, floor_z, on_wall, layout_options, &rep.layout);
 
   // 5. Support relations of the objects the input did not relate: a placed object's is
   //    the parent it was placed on (the argmin of eq. 7's terms plus its fit, so eq. 7
@@ -235,6 +266,7 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
     CameraSpread c = o.estimate_camera_std;
     // A given rotation stays a measurement; only the height was estimated.
     if (rep.camera.source == "given_rotation") c.angle_rad = InferOptions{}.evidence.camera_angle_rad;
+    else if (rep.lines && rep.lines->found) c.angle_rad = std::min(c.angle_rad, o.lines.angle_std_rad);
     s.camera_std = c;
   }
   rep.layout_ms += lap();
@@ -244,9 +276,9 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o) {
 }
 
 RunResult init_and_infer(const Scene& observations, const SceneInitOptions& init_options,
-                         const InferOptions& infer_options) {
+                         const InferOptions& infer_options, const ImageCues& cues) {
   RunResult out;
-  InitResult ir = init_scene(observations, init_options);
+  InitResult ir = init_scene(observations, init_options, cues);
   out.init = std::move(ir.report);
   out.initial = ir.scene;
   // People without a pose and objects without a box (nothing to place them from) take
@@ -304,6 +336,20 @@ nlohmann::json report_json(const InitReport& r) {
                  {"height_m", r.camera.height_m},
                  {"evidence_objects", r.camera.evidence_objects},
                  {"evidence_humans", r.camera.evidence_humans}};
+  if (r.lines) {
+    const ManhattanFrame& f = *r.lines;
+    json lj = {{"source", r.line_source}, {"found", f.found}, {"segments", f.segments_used}};
+    if (f.found) {
+      lj["pitch_deg"] = f.pitch_rad * deg;
+      lj["roll_deg"] = f.roll_rad * deg;
+      lj["room_yaw_deg"] = f.room_yaw_rad * deg;
+      lj["vertical_segments"] = f.vertical_inliers;
+      lj["horizontal_segments"] = {f.horizontal_inliers[0], f.horizontal_inliers[1]};
+    } else {
+      lj["why"] = f.why;
+    }
+    j["camera"]["lines"] = lj;
+  }
   json objects = json::array();
   for (const ObjectInitEntry& e : r.objects.objects) {
     json oj = {{"id", e.id}, {"category", e.category}, {"given", e.given}};
@@ -333,6 +379,11 @@ std::string describe(const InitReport& r) {
                         r.camera.roll_rad * deg, r.camera.height_m) +
                     " (evidence: " + std::to_string(r.camera.evidence_objects) + " objects, " +
                     std::to_string(r.camera.evidence_humans) + " people)\n";
+  if (r.lines && r.lines->found)
+    out += "lines: " + std::to_string(r.lines->segments_used) + " segments, " +
+           std::to_string(r.lines->vertical_inliers) + " vertical" +
+           fmt(": pitch %.1f deg, roll %.1f deg, room yaw %.1f deg\n", r.lines->pitch_rad * deg,
+               r.lines->roll_rad * deg, r.lines->room_yaw_rad * deg);
   int floor = 0, wall = 0, on_object = 0, given = 0, unsupported = 0;
   double iou = 0;
   for (const ObjectInitEntry& e : r.objects.objects) {

@@ -17,12 +17,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "init/camera_init.h"
 #include "init/human_init.h"
 #include "init/layout_init.h"
+#include "init/manhattan.h"
 #include "init/object_init.h"
 #include "inference/infer.h"
 #include "scene/scene.h"
@@ -57,8 +59,20 @@ struct SceneInitOptions {
   // made the real benchmark's 3D worse than init's (3D IoU 0.206 -> 0.159; held: 0.208).
   BoxSpread estimate_box_std{Vec3(0.5, 0.5, 0.15), 0.2};
   CameraSpread estimate_camera_std{0.05, 0.15};
+  // The image's lines (when init_scene is given them): their Manhattan frame sets the
+  // camera's pitch and roll priors (lines.angle_std_rad their spread) and the room yaw
+  // of the objects and the layout.
+  ManhattanOptions lines;
 
   bool validate(std::string* error) const;
+};
+
+// What init may take from the image itself, beside the document's observations.
+struct ImageCues {
+  // Straight segments in the image's pixels (the image module's LSD, or the user's);
+  // absent: no line cue.
+  std::optional<std::vector<LineSegment>> line_segments;
+  std::string line_source;  // where they came from, for meta.init ("lsd", a file name)
 };
 
 struct InitReport {
@@ -66,6 +80,9 @@ struct InitReport {
   ObjectInitReport objects;
   HumanInitReport humans;
   LayoutInitReport layout;
+  // The image's Manhattan frame, when lines were given (found or not, and why).
+  std::optional<ManhattanFrame> lines;
+  std::string line_source;
   std::vector<std::string> template_placed;  // ids of people given a template pose
   std::vector<std::string> warnings;         // everything a user should read
   double milliseconds = 0.0;                 // wall time of the whole init
@@ -80,7 +97,7 @@ struct InitResult {
 };
 
 // Throws std::invalid_argument when the options do not validate.
-InitResult init_scene(const Scene& observations, const SceneInitOptions& options);
+InitResult init_scene(const Scene& observations, const SceneInitOptions& options, const ImageCues& cues = {});
 
 struct RunResult {
   Scene scene;     // after inference; people init could not place are carried through
@@ -92,7 +109,7 @@ struct RunResult {
 // init_scene, then infer. People without a pose after init (no usable keypoints) take no
 // part in inference and come back unchanged.
 RunResult init_and_infer(const Scene& observations, const SceneInitOptions& init_options,
-                         const InferOptions& infer_options);
+                         const InferOptions& infer_options, const ImageCues& cues = {});
 
 // A short human-readable summary of the report (one line per stage, then warnings).
 std::string describe(const InitReport& report);
