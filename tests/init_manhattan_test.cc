@@ -285,8 +285,10 @@ TEST(Manhattan, SunRgbdSamplesPitchAndRollWithinTwoDegrees) {
     adapter_detail::read_sunrgbd_calib((dir / "calib" / (std::string(id) + ".txt")).string(), &rtilt, &K);
     double pitch = 0, roll = 0;
     pitch_roll_from_cam_from_world(level_cam_from_world() * rtilt.transpose(), &pitch, &roll);
-    const cv::Mat grey = cv::imread((dir / "image" / (std::string(id) + ".jpg")).string(), cv::IMREAD_GRAYSCALE);
-    ASSERT_FALSE(grey.empty()) << id;
+    const cv::Mat colour = cv::imread((dir / "image" / (std::string(id) + ".jpg")).string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(colour.empty()) << id;
+    cv::Mat grey;
+    cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
     std::vector<cv::Vec4f> lines;
     cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(grey, lines);
     std::vector<LineSegment> segments;

@@ -2,6 +2,7 @@
 // validator on it, and viewer.html in headless Chromium. The last two need npm packages
 // and Debian's chromium, installed by `make web-deps` (never by a test); they skip with a
 // message when those are missing.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 
 #include "inference/infer.h"
 #include "render/gltf.h"
+#include "render/lines.h"
 #include "render/overlay.h"
 #include "render/render.h"
 #include "render/style.h"
@@ -369,6 +371,52 @@ TEST(RenderToFolder, WritesEveryOutputAndNothingOnBadInput) {
   req.trace_path.clear();
   req.scene_path = (dir.path / "nope.json").string();
   EXPECT_THROW(render_to_folder(req), InputError);
+}
+
+// lines.png: only where init found a frame in the photo's lines, at the photo's size,
+// with the gravity segments drawn red.
+TEST(Lines, DrawnOnlyWhereInitFoundAFrame) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto dir = testing::shared_dir() / "data" / "sunrgbd-samples";
+  const cv::Mat photo = cv::imread((dir / "image" / "000001.jpg").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(photo.empty());
+  Scene scene;
+  scene.image = ImageInfo{"000001.jpg", photo.cols, photo.rows};
+  scene.camera.K << 529.5, 0, 365, 0, 529.5, 265, 0, 0, 1;
+  scene.camera.cam_from_world = cam_from_world_from_pitch_roll(-7.1 * M_PI / 180, -11.6 * M_PI / 180);
+  RenderInputs in;
+  in.scene = &scene;
+  in.image = photo;
+  auto names = [&] {
+    std::vector<std::string> n;
+    for (const OutputFile& f : render_outputs(in)) n.push_back(f.name);
+    return n;
+  };
+  auto has_lines = [&] {
+    const std::vector<std::string> n = names();
+    return std::find(n.begin(), n.end(), "lines.png") != n.end();
+  };
+  EXPECT_FALSE(has_lines());  // no lines in meta.init
+  scene.meta["init"]["camera"]["lines"] = {{"found", false}, {"why", "test"}};
+  EXPECT_FALSE(has_lines());
+  scene.meta["init"]["camera"]["lines"] = {{"found", true}};
+  const std::optional<cv::Mat> img = render_lines(scene, photo);
+  ASSERT_TRUE(img);
+  EXPECT_EQ(img->size(), photo.size());
+  EXPECT_TRUE(has_lines());
+  // Red (gravity) pixels are there: BGR with red well above the others.
+  int red = 0;
+  for (int y = 0; y < img->rows; ++y)
+    for (int x = 0; x < img->cols; ++x) {
+      const cv::Vec3b p = img->at<cv::Vec3b>(y, x);
+      red += p[2] > 180 && p[1] < 90 && p[0] < 90;
+    }
+  EXPECT_GT(red, 500);
+  // Not the document's image: no picture.
+  cv::Mat small;
+  cv::resize(photo, small, cv::Size(photo.cols / 2, photo.rows / 2));
+  EXPECT_FALSE(render_lines(scene, small));
+  EXPECT_FALSE(render_lines(scene, cv::Mat()));
 }
 
 TEST(Base64, MatchesRfc4648) {

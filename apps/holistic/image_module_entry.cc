@@ -69,8 +69,12 @@ int line_segments(const char* path, double** xy, int* count, int* width, int* he
   *xy = nullptr;
   *count = 0;
   try {
-    const cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) return 0;
+    // Read in colour and turned grey, as render/lines.cc does with the photo it draws on,
+    // so that lines.png shows the very segments init used.
+    const cv::Mat colour = cv::imread(path, cv::IMREAD_COLOR);
+    if (colour.empty()) return 0;
+    cv::Mat grey;
+    cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
     *width = grey.cols;
     *height = grey.rows;
     // LSD's defaults (scale 0.8, its a contrario threshold) find a few hundred segments in

@@ -1,4 +1,4 @@
-holistic_layer(render holistic_inference)
+holistic_layer(render holistic_init)
 if(TARGET holistic_render)
   # OpenCV draws and encodes the pictures; tinygltf (Debian ships it as a shared library,
   # so no TINYGLTF_IMPLEMENTATION unit here) writes and reads back the glb.

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "render/gltf.h"
+#include "render/lines.h"
 #include "render/overlay.h"
 #include "render/style.h"
 #include "render/topdown.h"
@@ -44,6 +45,7 @@ std::vector<OutputFile> render_outputs(const RenderInputs& in) {
   if (in.ply) out.push_back({"scene.ply", scene_to_ply(scene)});
   out.push_back({"viewer.html", viewer_html(out[2].bytes, in.title.empty() ? "scene" : in.title)});
   if (in.trace) out.push_back({"trace.png", encode_png(render_trace(*in.trace, in.trace_title))});
+  if (const std::optional<cv::Mat> lines = render_lines(scene, in.image)) out.push_back({"lines.png", encode_png(*lines)});
   return out;
 }
 

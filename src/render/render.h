@@ -5,6 +5,8 @@
 //   scene.ply     the same solids as a coloured mesh, z up         (render/gltf.h)
 //   viewer.html   scene.glb in 3D in a browser, + holistic-three.js (render/viewer.h)
 //   trace.png     the annealing trace, when one is given           (render/trace_plot.h)
+//   lines.png     the image's lines init took the camera from,     (render/lines.h)
+//                 when it found a frame in them
 #pragma once
 
 #include <string>
