@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "image_module.h"
 #include "eval/bench.h"
 #include "eval/real_bench.h"
 #include "init/scene_init.h"
@@ -35,6 +36,7 @@ struct BenchArgs {
   std::string route = "all"; // perturbed | observations | all
   bool camera_given = false;
   bool i3db_adult = false;
+  bool lines = false;        // --lines: the image's lines as init's camera cue (--real)
   std::string world = "model-priors";
 };
 
@@ -50,6 +52,15 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   o.keep_scenes = !a.save.empty();
   o.camera_given = a.camera_given;
   o.i3db.scale_to_adult = a.i3db_adult;
+  if (a.lines)
+    o.line_segments = [](const std::string& path) {
+      std::vector<LineSegment> segments;
+      int width = 0, height = 0;
+      std::string why;
+      // An unreadable photo gives no segments: init then says the lines gave no frame.
+      if (!line_segments_via_module(path, &segments, &width, &height, &why)) segments.clear();
+      return segments;
+    };
   if (a.route != "all" && a.route != "perturbed" && a.route != "observations") {
     std::cerr << "holistic bench: --route: expected perturbed, observations or all, got '" << a.route << "'\n";
     return kExitBadInput;
@@ -106,10 +117,12 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
     j["data"] = a.real;
     j["seed"] = a.seed;
     j["frames_per_recording"] = a.frames;
+    j["lines"] = a.lines;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "Real data from " << a.real << " (i3DB: " << a.frames
-              << " frames per recording; noise seed " << a.seed << ")\n\n"
+              << " frames per recording; noise seed " << a.seed
+              << (a.lines ? "; init takes the camera from the photos' lines" : "") << ")\n\n"
               << real_bench_tables(r);
   }
   return kExitOk;
@@ -288,6 +301,9 @@ Runner register_bench(CLI::App& app) {
   app.add_flag("--i3db-adult-scale", a->i3db_adult,
                "With --real: scale each i3DB recording about the camera so its people have an adult's size "
                "(its 3D is monocular; as recorded they measure 0.86 of a 1.75 m adult; docs/benchmark.md)");
+  app.add_flag("--lines", a->lines,
+               "With --real: init takes the camera's pitch and roll and the room's yaw from the photo's straight "
+               "lines where there is a photo (SUN RGB-D, Total3D), as holistic init does by default");
   app.add_flag("--camera-given", a->camera_given,
                "With --real: give init the true camera (rotation and height) on the observations route, to "
                "see what the objects and people reach when the camera is right");

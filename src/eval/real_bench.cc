@@ -77,7 +77,12 @@ Total3dCheck check_total3d(const fs::path& dir, const RealBenchOptions& options)
   ImportOptions o;
   o.total3d_dir = dir.string();
   const Scene obs = import_observations(o, "", nullptr);
-  const RunResult r = init_and_infer(obs, options.init, options.infer);
+  ImageCues cues;
+  if (options.line_segments && fs::exists(dir / "img.jpg")) {
+    cues.line_segments = options.line_segments((dir / "img.jpg").string());
+    cues.line_source = "lsd";
+  }
+  const RunResult r = init_and_infer(obs, options.init, options.infer, cues);
   Total3dCheck c;
   c.name = dir.filename().string();
   auto mean_iou = [](const Scene& s) {
@@ -177,8 +182,8 @@ InferOptions run_infer_options(const InferOptions& infer, const SceneInitOptions
   return o;
 }
 
-Scene initial_from_observations(const Scene& observations, const SceneInitOptions& options) {
-  Scene s = init_scene(observations, options).scene;
+Scene initial_from_observations(const Scene& observations, const SceneInitOptions& options, const ImageCues& cues) {
+  Scene s = init_scene(observations, options, cues).scene;
   std::erase_if(s.objects, [](const SceneObject& o) { return !o.box3d; });
   std::erase_if(s.humans, [](const SceneHuman& h) { return !h.pose; });
   std::erase_if(s.support, [&](const SupportRelation& r) {
@@ -256,15 +261,20 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
   if (options.observations) {
     const InferOptions run = run_infer_options(options.infer, options.init);
     auto start = [&](const RealCase& c, int) {
+      ImageCues cues;
+      if (options.line_segments && !c.image_path.empty()) {
+        cues.line_segments = options.line_segments(c.image_path);
+        cues.line_source = "lsd";
+      }
       if (options.camera_given) {
         Scene o = c.observations;
         o.camera.cam_from_world = c.truth.camera.cam_from_world;
         o.has_rotation = true;
         SceneInitOptions io = options.init;
         if (c.truth.layout) io.camera.known_height_m = -c.truth.layout->bottom_z();
-        return initial_from_observations(o, io);
+        return initial_from_observations(o, io, cues);
       }
-      return initial_from_observations(c.observations, options.init);
+      return initial_from_observations(c.observations, options.init, cues);
     };
     result.routes.push_back(run_route("observations", cases, start, run, options, progress));
     if (fs::is_directory(i3db_dir)) {

@@ -39,6 +39,9 @@ struct RealBenchOptions {
   // The observations route with the true camera (rotation and height) given to init: what
   // the objects and people reach when the camera is right.
   bool camera_given = false;  // keep every variant's scene and the truth (SceneBench::scenes)
+  // The image's line segments for init (init/manhattan.h), for cases with a photo (SUN
+  // RGB-D, Total3D); empty: no line cue. The tool sets it to its image module's LSD.
+  std::function<std::vector<LineSegment>(const std::string& image_path)> line_segments;
   bool validate(std::string* error) const;
 };
 
@@ -91,7 +94,7 @@ nlohmann::json real_bench_json(const RealBenchResult& result);
 
 // The initial state `holistic run` starts inference from: init on the observations;
 // objects and people init cannot place are left out (as run does).
-Scene initial_from_observations(const Scene& observations, const SceneInitOptions& options);
+Scene initial_from_observations(const Scene& observations, const SceneInitOptions& options, const ImageCues& cues = {});
 // run's inference options: infer's with init's walls' and yaw spreads (docs/init.md),
 // unless `infer` already sets its own.
 InferOptions run_infer_options(const InferOptions& infer, const SceneInitOptions& init);

@@ -170,6 +170,7 @@ std::vector<RealCase> sunrgbd_cases(const fs::path& dir) {
     RealCase c;
     c.group = "sunrgbd";
     c.name = "sunrgbd/" + id;
+    c.image_path = o.image;
     Scene obs = import_observations(o, "", nullptr);
     obs.image->path.clear();  // the bench reads no pixels; a path would be relative to nothing
     c.observations = round_trip(obs, c.name);

@@ -45,6 +45,7 @@ struct RealCase {
   std::string name;   // unique, e.g. "i3db/Scene13/00021"
   Scene truth;
   Scene observations;
+  std::string image_path;  // the photo, where there is one (SUN RGB-D); empty for i3DB
 };
 
 // i3DB recordings under `i3db_dir` (each subfolder with gt/actions.txt), `options`
