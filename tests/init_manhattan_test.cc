@@ -303,6 +303,8 @@ TEST(Manhattan, SunRgbdSamplesPitchAndRollWithinTwoDegrees) {
   }
   EXPECT_LT(pitch_err / n, 2.0 * kDeg);
   EXPECT_LT(roll_err / n, 2.0 * kDeg);
+  std::printf("SUN RGB-D samples, lines alone: mean error pitch %.2f, roll %.2f deg\n", pitch_err / n / kDeg,
+              roll_err / n / kDeg);
 }
 
 }  // namespace
