@@ -67,8 +67,16 @@ if(TARGET holistic)
   if(TARGET _holistic)
     set(install_python -DPYTHON=${HOLISTIC_PYTHON_EXECUTABLE})
   endif()
+  # A sanitizer build installs instrumented libraries: the consumer needs the same runtime.
+  set(install_sanitize "")
+  if(HOLISTIC_SANITIZE STREQUAL "address")
+    set(install_sanitize "-DSANITIZE_FLAGS=-fsanitize=address,undefined")
+  elseif(HOLISTIC_SANITIZE STREQUAL "thread")
+    set(install_sanitize "-DSANITIZE_FLAGS=-fsanitize=thread")
+  endif()
   add_test(NAME install_find_package
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} ${install_python}
+                   ${install_sanitize}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(install_find_package PROPERTIES TIMEOUT 600)
 endif()

@@ -16,8 +16,12 @@ foreach(f lib/cmake/holistic/holisticConfig.cmake include/holistic/scene/io.h bi
     message(FATAL_ERROR "not installed: ${f}")
   endif()
 endforeach()
+set(sanitize "")
+if(SANITIZE_FLAGS)  # the installed libraries are instrumented (make sanitize)
+  set(sanitize -DCMAKE_CXX_FLAGS=${SANITIZE_FLAGS} -DCMAKE_EXE_LINKER_FLAGS=${SANITIZE_FLAGS})
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE}/tests/install_consumer -B ${WORK}/consumer -DCMAKE_BUILD_TYPE=Release
-    -DCMAKE_PREFIX_PATH=${WORK}/prefix)
+    -DCMAKE_PREFIX_PATH=${WORK}/prefix ${sanitize})
 run(${CMAKE_COMMAND} --build ${WORK}/consumer)
 run(${WORK}/consumer/consumer ${SOURCE}/examples/demo/truth.json)
 message(STATUS "consumer: ${last_output}")
