@@ -2,7 +2,10 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 # What infer, run and batch do to one input (pipeline.h) and the image module's loader:
 # a library of their own, so that the Python binding (python/) runs exactly the tool's code.
-add_library(holistic_pipeline STATIC pipeline.cc image_module.cc)
+add_library(holistic_pipeline STATIC pipeline.cc image_module.cc photo_detector.cc)
+# Where photo/detect.mjs is looked for when HOLISTIC_PHOTO_DIR is not set (photo_detector.h).
+set_source_files_properties(photo_detector.cc PROPERTIES COMPILE_DEFINITIONS
+                            HOLISTIC_DEFAULT_PHOTO_DIR="${PROJECT_SOURCE_DIR}/photo")
 target_include_directories(holistic_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(holistic_pipeline PUBLIC holistic_init holistic_batch CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_compile_definitions(holistic_pipeline PRIVATE HOLISTIC_VERSION="${PROJECT_VERSION}")

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "init/adapters.h"
+#include "photo_detector.h"
 #include "scene/io.h"
 
 namespace holistic::cli {
@@ -99,6 +100,13 @@ inline Scene load_observations(const std::string& input, ImportArgs* a, const st
     return s;
   }
   const fs::path in(input);
+  if (kind == InputKind::kImage) {
+    // A photo alone: its objects and people from the photo detectors.
+    if (any_import_source(o))
+      throw InputError(input, "", "a photo takes no further import sources: its detections come from the photo "
+                                  "detectors (or import them with `holistic import --image` and run the document)");
+    return observations_from_detections(input, run_photo_detector(input, true, true), o, folder_of(output), report);
+  }
   switch (kind) {
     case InputKind::kTotal3dFolder: o.total3d_dir = input; break;
     case InputKind::kTotal3dDetections:
@@ -119,7 +127,7 @@ inline Scene load_observations(const std::string& input, ImportArgs* a, const st
       break;
     default:
       throw InputError(input, "", "not a scene document, Total3D folder or detections, OpenPose, COCO or SUN RGB-D "
-                                  "label file");
+                                  "label file, or a photo (.jpg, .jpeg, .png)");
   }
   return import_observations(o, folder_of(output), report);
 }

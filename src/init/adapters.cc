@@ -425,7 +425,9 @@ InputKind detect_input_kind(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     return fs::exists(fs::path(path) / "detections.json", ec) ? InputKind::kTotal3dFolder : InputKind::kUnknown;
-  const std::string ext = fs::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".jpg" || ext == ".jpeg" || ext == ".png") return InputKind::kImage;
   if (ext == ".txt") {
     std::ifstream in(path);
     std::string line;
@@ -463,6 +465,7 @@ const char* input_kind_name(InputKind k) {
     case InputKind::kOpenpose: return "OpenPose JSON";
     case InputKind::kCoco: return "COCO JSON";
     case InputKind::kSunrgbdLabel: return "SUN RGB-D label";
+    case InputKind::kImage: return "photo";
     default: return "unknown";
   }
 }

@@ -75,7 +75,8 @@ Scene import_sunrgbd_truth(const std::string& calib_path, const std::string& lab
                            const ImportOptions& options);
 
 // What a path given to `holistic run` is.
-enum class InputKind { kScene, kTotal3dFolder, kTotal3dDetections, kOpenpose, kCoco, kSunrgbdLabel, kUnknown };
+// kImage: a photo alone (.jpg, .jpeg, .png), for the photo detectors (docs/photo.md).
+enum class InputKind { kScene, kTotal3dFolder, kTotal3dDetections, kOpenpose, kCoco, kSunrgbdLabel, kImage, kUnknown };
 InputKind detect_input_kind(const std::string& path);
 const char* input_kind_name(InputKind kind);
 
