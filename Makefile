@@ -4,6 +4,7 @@
 # Also:         make python (the Python package in build/python: PYTHONPATH=build/python)
 #               make install PREFIX=/usr/local  (tool, libraries, headers, CMake package)
 #               make web-deps  (npm packages of web/ and chromium, for the web tests)
+#               make photo-deps (npm packages of photo/: the 2D detector photo/detect.mjs)
 #               make fuzz      (libFuzzer targets, FUZZ_SECONDS each; docs/reliability.md)
 #               make sanitize  (the suite under ASan + UBSan, the threaded parts under TSan)
 BUILD ?= build
@@ -14,7 +15,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 CLANGXX ?= clang++
 
-.PHONY: all deps web-deps configure build test bench demo python install fuzz fuzz-build sanitize clean
+.PHONY: all deps web-deps photo-deps configure build test bench demo python install fuzz fuzz-build sanitize clean
 
 all: build
 
@@ -50,6 +51,9 @@ demo: build
 
 web-deps:
 	@scripts/install-web-deps all
+
+photo-deps:
+	@scripts/install-photo-deps
 
 # Every reader's libFuzzer target, one after the other, single process, FUZZ_SECONDS each
 # (statistics appended to $(FUZZ_BUILD)/fuzz-stats.tsv).
