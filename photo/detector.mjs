@@ -111,7 +111,8 @@ function clipBox(b, w, h) {
 
 // ---- People: MoveNet MultiPose --------------------------------------------------------
 
-// Output per person: bbox [x1,y1,x2,y2] px, score, 17 COCO keypoints [x, y, score] px.
+// Output per person: bbox [x1,y1,x2,y2] px, score, 17 COCO keypoints [x, y, score] px
+// (every keypoint, whatever its score: the caller picks its own threshold).
 export async function detectPeople(m, img, opts = {}) {
   const longSide = opts.longSide || MOVENET_LONG_SIDE;
   const minScore = opts.minScore ?? PEOPLE_MIN_SCORE;
@@ -139,7 +140,8 @@ export async function detectPeople(m, img, opts = {}) {
     if (!(score >= minScore)) continue;
     const keypoints = [];
     for (let k = 0; k < 17; k++) {
-      keypoints.push([r2(row[3 * k + 1] * fx), r2(row[3 * k] * fy), r4(row[3 * k + 2])]);
+      // Clipped: a keypoint guessed in the padding lies outside the photo.
+      keypoints.push([r2(clamp(row[3 * k + 1] * fx, 0, W)), r2(clamp(row[3 * k] * fy, 0, H)), r4(row[3 * k + 2])]);
     }
     const bbox = clipBox([row[52] * fx, row[51] * fy, row[54] * fx, row[53] * fy], W, H);
     people.push({ bbox, class: 'person', score: r4(score), keypoints });
@@ -149,7 +151,8 @@ export async function detectPeople(m, img, opts = {}) {
 
 // ---- Objects ------------------------------------------------------------------------
 
-// CenterNet (MobileNetV3): 512 x 512 RGB 0..255 in; 100 detections
+// CenterNet (MobileNetV3): 512 x 512 RGB 0..255 in (as the human library feeds it; BGR
+// scores the same within one box); 100 detections
 // [x1, y1, x2, y2 (input pixels), score, class 0..79] out, already peak-picked.
 async function centernet(m, img, opts) {
   const S = 512;
@@ -189,7 +192,9 @@ function swapRB(a) {
 // per level sigmoid class scores [N, 80] and distance distributions [N, 44] out.
 async function nanodet(m, img, opts) {
   const S = 416;
-  // Channel order and normalisation: NanoDet's own (BGR, mean/std) unless opts.norm says.
+  // Channel order and normalisation: NanoDet's own (BGR, ImageNet mean/std), not the
+  // @vladmandic/human library's RGB / 255, which finds 12 of 28 Total3D boxes against 16
+  // (and sinks and toilets in classrooms, which human hides by dropping class 61).
   const norm = opts.norm || 'bgr-meanstd';
   const mean = norm === 'bgr-meanstd' ? [103.53, 116.28, 123.675] : [0, 0, 0];
   const { data: small, fx, fy } = fitInput(img, S, opts, norm.startsWith('bgr') ? [mean[2], mean[1], mean[0]] : [0, 0, 0]);

@@ -10,14 +10,13 @@
 //   time     per image and model with the models loaded, and the whole CLI per image.
 // Usage: node photo/measure.mjs [--variants] [--json FILE]
 //   --variants also scores the input variants the defaults were chosen from.
-console.log = console.error; // tfjs notices to stderr; the report goes to stdout
-console.warn = console.error;
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { readImage } from './image.mjs';
 import * as D from './detector.mjs';
+import { oks, pck, recall } from './metrics.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const DATA = process.env.DATA || path.resolve(here, '..', '..', 'shared', 'data');
@@ -25,41 +24,6 @@ const args = process.argv.slice(2);
 const variants = args.includes('--variants');
 const jsonOut = args.includes('--json') ? args[args.indexOf('--json') + 1] : null;
 const out = (s = '') => process.stdout.write(`${s}\n`);
-
-const SIGMAS = [0.26, 0.25, 0.25, 0.35, 0.35, 0.79, 0.79, 0.72, 0.72, 0.62, 0.62, 1.07, 1.07, 0.87, 0.87, 0.89, 0.89].map((s) => s / 10);
-export const PCK_FRACTION = 0.2;
-
-// COCO's OKS of one detection against one annotation (pycocotools' computeOks, labelled
-// keypoints only).
-export function oks(ann, kps) {
-  let sum = 0;
-  let n = 0;
-  for (let k = 0; k < 17; k++) {
-    const v = ann.keypoints[3 * k + 2];
-    if (v <= 0) continue;
-    const dx = kps[k][0] - ann.keypoints[3 * k];
-    const dy = kps[k][1] - ann.keypoints[3 * k + 1];
-    const vars = (2 * SIGMAS[k]) ** 2;
-    sum += Math.exp(-(dx * dx + dy * dy) / vars / (ann.area + Number.EPSILON) / 2);
-    n++;
-  }
-  return n ? sum / n : 0;
-}
-
-// Fraction of the labelled keypoints (v > 0; minV 2 for the visible ones) within
-// PCK_FRACTION of the annotation's bbox diagonal.
-export function pck(ann, kps, minV = 1) {
-  const diag = Math.hypot(ann.bbox[2], ann.bbox[3]);
-  let ok = 0;
-  let n = 0;
-  for (let k = 0; k < 17; k++) {
-    if (ann.keypoints[3 * k + 2] < minV) continue;
-    n++;
-    const d = Math.hypot(kps[k][0] - ann.keypoints[3 * k], kps[k][1] - ann.keypoints[3 * k + 1]);
-    if (d <= PCK_FRACTION * diag) ok++;
-  }
-  return n ? ok / n : 0;
-}
 
 function poseScores(coco, peopleByImage) {
   const rows = [];
@@ -79,36 +43,6 @@ function poseScores(coco, peopleByImage) {
   }
   const mean = (k) => rows.reduce((s, r) => s + r[k], 0) / rows.length;
   return { rows, oks: mean('oks'), pck: mean('pck'), pck_visible: mean('pck_visible') };
-}
-
-// COCO class -> the NYU-40 / SUN RGB-D names it stands for (detections.json spells
-// refrigerator "refridgerator"; it is normalised before matching).
-export const COCO_TO_NYU = {
-  chair: ['chair'], couch: ['sofa'], bed: ['bed'], 'dining table': ['table', 'desk'],
-  tv: ['tv', 'television', 'monitor'], refrigerator: ['refrigerator'], toilet: ['toilet'], sink: ['sink'],
-  'potted plant': ['plant'], book: ['book', 'books'], laptop: ['laptop'], person: ['person'],
-  backpack: ['bag'], handbag: ['bag'], suitcase: ['bag'], bench: ['bench'], microwave: ['microwave'],
-  oven: ['oven'], clock: ['clock'], vase: ['vase'],
-};
-const nyuName = (c) => (c === 'refridgerator' ? 'refrigerator' : c);
-
-// Greedy one-to-one matching at IoU >= 0.5, pairs by decreasing IoU.
-export function recall(gt, dets, classAware) {
-  const pairs = [];
-  gt.forEach((g, i) => dets.forEach((d, j) => {
-    if (classAware && !(COCO_TO_NYU[d.class] || []).includes(nyuName(g.class))) return;
-    const v = D.iou(g.bbox, d.bbox);
-    if (v >= 0.5) pairs.push([v, i, j]);
-  }));
-  pairs.sort((a, b) => b[0] - a[0] || a[1] - b[1] || a[2] - b[2]);
-  const gUsed = new Set();
-  const dUsed = new Set();
-  for (const [, i, j] of pairs) {
-    if (gUsed.has(i) || dUsed.has(j)) continue;
-    gUsed.add(i);
-    dUsed.add(j);
-  }
-  return { found: gUsed.size, total: gt.length };
 }
 
 async function timed(f) {
@@ -243,6 +177,8 @@ async function main() {
   return 0;
 }
 
+console.log = console.error; // tfjs notices to stderr; the report goes to stdout
+console.warn = console.error;
 main().then((c) => { process.exitCode = c; }, (e) => {
   process.stderr.write(`measure: ${e.stack || e}\n`);
   process.exitCode = 1;
