@@ -96,3 +96,13 @@ if(TARGET holistic_fuzz_targets)
   target_link_libraries(fuzz_test PRIVATE holistic_fuzz_targets holistic_test_support GTest::gtest_main)
   gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60)
 endif()
+
+# The photo detectors' own tests (photo/*.test.mjs, Node's test runner), when
+# `make photo-deps` has installed their packages; skipped with a message otherwise.
+find_program(HOLISTIC_NODE_EXECUTABLE node)
+if(HOLISTIC_NODE_EXECUTABLE)
+  add_test(NAME photo_node_tests
+           COMMAND bash -c "scripts/install-photo-deps --check > /dev/null 2>&1 || { echo 'photo detectors not installed (run: make photo-deps); skipping'; exit 77; }; exec '${HOLISTIC_NODE_EXECUTABLE}' --test photo/"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(photo_node_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -295,6 +296,53 @@ TEST(Cli, LinesCueFromTheImageIsRecordedAndOptional) {
   EXPECT_FALSE(fs::exists(dir / "none.json"));
   const Result bad = run("init " + obs + " -o " + (dir / "none.json").string() + " -q --lines maybe");
   EXPECT_EQ(bad.code, 2) << bad.out;
+  fs::remove_all(dir);
+}
+
+// The photo detectors: without their packages, detect and run on a photo exit 2 naming
+// make photo-deps and write nothing; with them (make photo-deps), a photo alone becomes
+// observations and a parse graph.
+TEST(Cli, DetectAndRunOnAPhotoAlone) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = temp_dir();
+  const std::string photo = (holistic::testing::shared_dir() / "data/total3d-demo/2/img.jpg").string();
+  const Result missing = run_with_env("HOLISTIC_PHOTO_DIR=" + (dir / "nowhere").string(),
+                                      "detect " + photo + " -o " + (dir / "obs.json").string());
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_NE(missing.out.find("make photo-deps"), std::string::npos) << missing.out;
+  EXPECT_FALSE(fs::exists(dir / "obs.json"));
+  const Result run_missing = run_with_env("HOLISTIC_PHOTO_DIR=" + (dir / "nowhere").string(),
+                                          "run " + photo + " -o " + (dir / "out.json").string());
+  EXPECT_EQ(run_missing.code, 2) << run_missing.out;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  const Result not_photo = run("detect " + demo() + " -o " + (dir / "obs.json").string());
+  EXPECT_EQ(not_photo.code, 2) << not_photo.out;
+  if (std::system((holistic::testing::source_dir() / "scripts/install-photo-deps").string().append(" --check > /dev/null 2>&1").c_str()) != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "photo detectors not installed (run: make photo-deps); the rest is checked";
+  }
+  const std::string K = (holistic::testing::shared_dir() / "data/total3d-demo/2/cam_K.txt").string();
+  const Result d = run("detect " + photo + " --K " + K + " -o " + (dir / "obs.json").string());
+  ASSERT_EQ(d.code, 0) << d.out;
+  const nlohmann::json obs = nlohmann::json::parse(slurp(dir / "obs.json"));
+  ASSERT_TRUE(obs.contains("objects"));
+  int chairs = 0;
+  for (const auto& o : obs["objects"]) chairs += o["label"] == "chair";
+  EXPECT_GE(chairs, 2);  // four chairs stand in the photo
+  EXPECT_TRUE(obs["meta"]["detect"]["models"].contains("objects"));
+  EXPECT_EQ(obs["image"]["width"], 730);
+  // Deterministic: the same photo gives the same document.
+  const Result again = run("detect " + photo + " --K " + K + " -o " + (dir / "obs2.json").string() + " -q");
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(slurp(dir / "obs.json"), slurp(dir / "obs2.json"));
+  // run on the photo alone: people from the pose model on a COCO photo.
+  const std::string people = (holistic::testing::shared_dir() / "data/coco-keypoints/000000196141.jpg").string();
+  const Result r = run("run " + people + " -o " + (dir / "out.json").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json out = nlohmann::json::parse(slurp(dir / "out.json"));
+  ASSERT_TRUE(out.contains("humans"));
+  EXPECT_GE(out["humans"].size(), 2u);
+  EXPECT_TRUE(out["humans"][0].contains("joints3d"));
   fs::remove_all(dir);
 }
 

@@ -141,7 +141,8 @@ Scene observations_from_detections(const std::string& image, const PhotoDetectio
   if (o.contains("objects") && o["objects"].is_array())
     for (const json& e : o["objects"]) {
       const std::string cls = e.contains("class") && e["class"].is_string() ? e["class"].get<std::string>() : "";
-      if (!cls.empty() && cls != "person" && table.find(cls) == table.unknown_index()) {
+      if (cls == "person") continue;  // people come from the pose model's keypoints
+      if (!cls.empty() && table.find(cls) == table.unknown_index()) {
         ++left_out[cls];
         continue;
       }
