@@ -119,9 +119,10 @@ PhotoDetections run_photo_detector(const std::string& image, bool objects, bool 
     throw std::runtime_error("the photo detectors failed (exit " + std::to_string(code) + ") on " + image + ": " +
                              stderr_text);
   try {
-    d.output = nlohmann::json::parse(slurp(out.path));
+    // The readers' parser (depth, size and duplicate-key limits), as for any JSON read.
+    d.output = parse_json_document(slurp(out.path), "the photo detectors' output");
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("the photo detectors wrote no JSON: ") + e.what());
+    throw std::runtime_error(std::string("the photo detectors wrote no valid JSON: ") + e.what());
   }
   if (!d.output.is_object()) throw std::runtime_error("the photo detectors wrote no JSON object");
   d.output.erase("ms");
