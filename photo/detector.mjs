@@ -15,7 +15,7 @@ export const MAX_OBJECTS = 100;
 export const MAX_PEOPLE = 6; // MoveNet MultiPose returns 6 instances
 // MoveNet's input: the longer side resized to this (a multiple of 32), the shorter side
 // padded up to a multiple of 32, as the model card recommends (it suggests 256; 384 scores
-// better on the COCO photos: mean OKS 0.79 against 0.70, see /work/notes/detect.md).
+// better on the COCO photos: mean OKS 0.79 against 0.70, docs/photo.md).
 export const MOVENET_LONG_SIDE = 384;
 export const PEOPLE_MODEL = 'movenet-multipose';
 
@@ -167,7 +167,7 @@ async function centernet(m, img, opts) {
 
 // The image resized to S x S with its aspect kept, placed at the top-left corner and
 // padded with `pad` (opts.stretch: resized to S x S whatever its aspect; letterboxing
-// finds more on the project's photos, see /work/notes/detect.md). fx, fy map back.
+// finds more on the project's photos, docs/photo.md). fx, fy map back.
 function fitInput(img, S, opts, pad) {
   if (opts.stretch) return { data: resizeRgb(img, S, S), fx: img.width / S, fy: img.height / S };
   const s = S / Math.max(img.width, img.height);
