@@ -9,13 +9,13 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "geometry/camera.h"
 #include "init/adapters_internal.h"
 #include "init/manhattan.h"
 #include "init/object_init.h"
 #include "init/scene_init.h"
+#include "render/lines.h"
 #include "shared_data.h"
 
 namespace holistic {
@@ -287,13 +287,8 @@ TEST(Manhattan, SunRgbdSamplesPitchAndRollWithinTwoDegrees) {
     pitch_roll_from_cam_from_world(level_cam_from_world() * rtilt.transpose(), &pitch, &roll);
     const cv::Mat colour = cv::imread((dir / "image" / (std::string(id) + ".jpg")).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(colour.empty()) << id;
-    cv::Mat grey;
-    cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
-    std::vector<cv::Vec4f> lines;
-    cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(grey, lines);
-    std::vector<LineSegment> segments;
-    for (const cv::Vec4f& l : lines) segments.push_back({Vec2(l[0], l[1]), Vec2(l[2], l[3])});
-    const ManhattanFrame f = estimate_manhattan_frame(segments, K, grey.cols, grey.rows);
+    const std::vector<LineSegment> segments = render::detect_line_segments(colour);
+    const ManhattanFrame f = estimate_manhattan_frame(segments, K, colour.cols, colour.rows);
     ASSERT_TRUE(f.found) << id << ": " << f.why;
     EXPECT_LT(std::abs(f.pitch_rad - pitch), 3.0 * kDeg) << id;
     EXPECT_LT(std::abs(f.roll_rad - roll), 3.0 * kDeg) << id;

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "image_module.h"
+#include "render/lines.h"
 #include "render/render.h"
 #include "scene/io.h"
 
@@ -69,23 +69,20 @@ int line_segments(const char* path, double** xy, int* count, int* width, int* he
   *xy = nullptr;
   *count = 0;
   try {
-    // Read in colour and turned grey, as render/lines.cc does with the photo it draws on,
-    // so that lines.png shows the very segments init used.
+    // Read in colour, as render reads the photo it draws lines.png on.
     const cv::Mat colour = cv::imread(path, cv::IMREAD_COLOR);
     if (colour.empty()) return 0;
-    cv::Mat grey;
-    cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
-    *width = grey.cols;
-    *height = grey.rows;
-    // LSD's defaults (scale 0.8, its a contrario threshold) find a few hundred segments in
-    // an indoor photo; the standard refinement splits lines bent by lens distortion.
-    cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_STD);
-    std::vector<cv::Vec4f> lines;
-    lsd->detect(grey, lines);
+    *width = colour.cols;
+    *height = colour.rows;
+    const std::vector<holistic::LineSegment> lines = holistic::render::detect_line_segments(colour);
     *xy = static_cast<double*>(std::malloc(sizeof(double) * 4 * std::max<size_t>(lines.size(), 1)));
     if (!*xy) return 0;
-    for (size_t i = 0; i < lines.size(); ++i)
-      for (int k = 0; k < 4; ++k) (*xy)[4 * i + k] = lines[i][k];
+    for (size_t i = 0; i < lines.size(); ++i) {
+      (*xy)[4 * i] = lines[i].a_px.x();
+      (*xy)[4 * i + 1] = lines[i].a_px.y();
+      (*xy)[4 * i + 2] = lines[i].b_px.x();
+      (*xy)[4 * i + 3] = lines[i].b_px.y();
+    }
     *count = static_cast<int>(lines.size());
     return 1;
   } catch (const std::exception&) {

@@ -73,15 +73,21 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
   return route;
 }
 
+// The photo's line cue for init, when the bench has a detector and the case a photo.
+ImageCues image_cues(const RealBenchOptions& options, const std::string& image_path) {
+  ImageCues cues;
+  if (options.line_segments && !image_path.empty()) {
+    cues.line_segments = options.line_segments(image_path);
+    cues.line_source = "lsd";
+  }
+  return cues;
+}
+
 Total3dCheck check_total3d(const fs::path& dir, const RealBenchOptions& options) {
   ImportOptions o;
   o.total3d_dir = dir.string();
   const Scene obs = import_observations(o, "", nullptr);
-  ImageCues cues;
-  if (options.line_segments && fs::exists(dir / "img.jpg")) {
-    cues.line_segments = options.line_segments((dir / "img.jpg").string());
-    cues.line_source = "lsd";
-  }
+  const ImageCues cues = image_cues(options, fs::exists(dir / "img.jpg") ? (dir / "img.jpg").string() : "");
   const RunResult r = init_and_infer(obs, options.init, options.infer, cues);
   Total3dCheck c;
   c.name = dir.filename().string();
@@ -261,11 +267,7 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
   if (options.observations) {
     const InferOptions run = run_infer_options(options.infer, options.init);
     auto start = [&](const RealCase& c, int) {
-      ImageCues cues;
-      if (options.line_segments && !c.image_path.empty()) {
-        cues.line_segments = options.line_segments(c.image_path);
-        cues.line_source = "lsd";
-      }
+      const ImageCues cues = image_cues(options, c.image_path);
       if (options.camera_given) {
         Scene o = c.observations;
         o.camera.cam_from_world = c.truth.camera.cam_from_world;

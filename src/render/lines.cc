@@ -6,7 +6,6 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
-#include "init/manhattan.h"
 #include "render/style.h"
 
 namespace holistic::render {
@@ -26,6 +25,20 @@ bool horizon(const Camera& camera, int width, int height, Vec2* a, Vec2* b) {
 
 }  // namespace
 
+std::vector<LineSegment> detect_line_segments(const cv::Mat& photo) {
+  cv::Mat grey = photo;
+  if (photo.channels() == 3) cv::cvtColor(photo, grey, cv::COLOR_BGR2GRAY);
+  else if (photo.channels() == 4) cv::cvtColor(photo, grey, cv::COLOR_BGRA2GRAY);
+  // LSD's defaults (scale 0.8, its a contrario threshold) find a few hundred segments in
+  // an indoor photo; the standard refinement splits lines bent by lens distortion.
+  std::vector<cv::Vec4f> found;
+  cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(grey, found);
+  std::vector<LineSegment> segments;
+  segments.reserve(found.size());
+  for (const cv::Vec4f& l : found) segments.push_back({Vec2(l[0], l[1]), Vec2(l[2], l[3])});
+  return segments;
+}
+
 std::optional<cv::Mat> render_lines(const Scene& scene, const cv::Mat& photo) {
   if (photo.empty() || !scene.image) return std::nullopt;
   if (photo.cols != scene.image->width || photo.rows != scene.image->height) return std::nullopt;
@@ -35,12 +48,9 @@ std::optional<cv::Mat> render_lines(const Scene& scene, const cv::Mat& photo) {
     lines = &scene.meta["init"]["camera"]["lines"];
   if (!lines || !lines->is_object() || lines->value("found", false) != true) return std::nullopt;
 
+  const std::vector<LineSegment> segments = detect_line_segments(photo);
   cv::Mat grey;
   cv::cvtColor(photo, grey, photo.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  std::vector<cv::Vec4f> found;
-  cv::createLineSegmentDetector(cv::LSD_REFINE_STD)->detect(grey, found);
-  std::vector<LineSegment> segments;
-  for (const cv::Vec4f& l : found) segments.push_back({Vec2(l[0], l[1]), Vec2(l[2], l[3])});
   const ManhattanFrame f = estimate_manhattan_frame(segments, scene.camera.K, photo.cols, photo.rows);
 
   // The photo faded, so the coloured lines read first.

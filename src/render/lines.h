@@ -5,12 +5,19 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "init/manhattan.h"
 #include "scene/scene.h"
 
 namespace holistic::render {
+
+// The photo's straight segments (OpenCV's LSD on its grey levels; 8-bit BGR, BGRA or
+// grey), pixels. The one detector of the tool: init's camera cue (through the image
+// module) and this picture both use it, so lines.png shows the segments init used.
+std::vector<LineSegment> detect_line_segments(const cv::Mat& photo);
 
 // The picture, or nothing when the scene's init found no frame in the lines
 // (meta.init.camera.lines) or the photo is missing or not the document's image size.
