@@ -1,7 +1,6 @@
 // The adapters' category names (init/adapters.h): every class name that real detections
 // trained on NYU-40 or SUN RGB-D carry either maps onto a category of the table, or is
-// room structure / unlabelled and left out, or is a person, or is one of the names listed
-// as having no category yet. Split from init_test.cc,
+// room structure / unlabelled and left out, or is a person. Split from init_test.cc,
 // which holds the adapters' file formats.
 #include <gtest/gtest.h>
 
@@ -41,12 +40,6 @@ TEST(Categories, EveryNyuAndSunrgbdNameIsACategoryStructureOrAPerson) {
   names.insert(names.end(), kSunrgbd37.begin(), kSunrgbd37.end());
   names.push_back("void");
   const std::set<std::string> structure = {"wall", "floor", "ceiling", "otherstructure", "void"};
-  // Names the category table has no row for yet: kept with the generic prior. When one
-  // gets a category (with its sizes in data/sources/hand_priors.json and `holistic train
-  // priors`), move it out of this list.
-  const std::set<std::string> no_category_yet = {"blinds",      "curtain",    "shower curtain", "shower_curtain",
-                                                 "mirror",      "floor mat",  "floor_mat",      "clothes",
-                                                 "towel",       "whiteboard", "otherfurniture", "otherprop"};
   const CategoryTable& table = CategoryTable::builtin();
   for (const std::string& name : names) {
     bool known = false;
@@ -54,9 +47,6 @@ TEST(Categories, EveryNyuAndSunrgbdNameIsACategoryStructureOrAPerson) {
     if (structure.count(name)) {
       EXPECT_FALSE(known) << name;
       EXPECT_TRUE(is_structure_label(label)) << name;
-    } else if (no_category_yet.count(name)) {
-      EXPECT_FALSE(known) << name << " has a category now: take it off no_category_yet";
-      EXPECT_FALSE(is_structure_label(label)) << name;
     } else if (name == "person") {
       EXPECT_FALSE(known) << name;
       EXPECT_EQ(label, "person");
@@ -68,6 +58,8 @@ TEST(Categories, EveryNyuAndSunrgbdNameIsACategoryStructureOrAPerson) {
   }
   // A few mappings a user would check first.
   bool known = false;
+  EXPECT_EQ(canonical_label("floor mat", &known), "floor_mat");
+  EXPECT_EQ(canonical_label("shower curtain", &known), "curtain");
   EXPECT_EQ(canonical_label("refridgerator", &known), "refrigerator");
   EXPECT_EQ(canonical_label("television", &known), "tv");
   EXPECT_EQ(canonical_label("night stand", &known), "night_stand");
@@ -91,7 +83,8 @@ TEST(Categories, StructureAndPersonBoxesAreLeftOutUnlessAsked) {
   const Scene s = import_observations(o, d.string(), &rep);
   ASSERT_EQ(s.objects.size(), 2u);
   EXPECT_EQ(s.objects[0].label, "chair");
-  EXPECT_EQ(s.objects[1].label, "mirror");  // no category of its own yet: the generic prior
+  EXPECT_EQ(s.objects[1].label, "mirror");
+  EXPECT_NE(s.objects[1].category, CategoryTable::builtin().unknown_index());
   int left_out = 0, person = 0;
   for (const std::string& w : rep.warnings) {
     left_out += w.find("left out (--keep-structure") != std::string::npos;
