@@ -44,6 +44,7 @@ holistic_test(synth holistic_eval)
 holistic_named_test(synth_world synth holistic_eval)
 # The sampler's fast paths (memos, caches, written-out kernels) against the plain code.
 holistic_named_test(fast_paths inference holistic_synth)
+holistic_named_test(inference_contact inference holistic_synth)
 
 # The tool itself, run as a process.
 if(TARGET holistic)

@@ -315,10 +315,14 @@ TEST(Bench, FullModelBeatsItsInitialStateOnTables1And2) {
   EXPECT_LT(full.detected().depth_m.value(), init.depth_m.value());
 }
 
+// On the published range's 200 scenes (251 interactions): 17 interactions, as in seeds
+// 1..20, are too few for the object IoU (there w/o HOI led 48.8 to 48.2 % on 2026-12-18,
+// against 36.0 to 35.6 % over the 200).
 TEST(Bench, InteractionsHelpInteractedObjectsAndInteractingPeople) {
-  const EvalSums& full = bench20().total[kFullModel];
-  const EvalSums& no_hoi = bench20().total[kWithoutHoi];
-  ASSERT_GE(full.miss.n, 15);  // enough interactions to compare (19 in seeds 1..20)
+  static const BenchResult bench200 = small_bench(200, 2);
+  const EvalSums& full = bench200.total[kFullModel];
+  const EvalSums& no_hoi = bench200.total[kWithoutHoi];
+  ASSERT_GE(full.miss.n, 200);  // 251 interactions in seeds 1..200
   EXPECT_GT(pooled(full.type_iou3d).value(), pooled(no_hoi.type_iou3d).value());
   EXPECT_LT(full.miss.value(), no_hoi.miss.value());
   EXPECT_LT(pooled(full.type_pose3d_m).value(), pooled(no_hoi.type_pose3d_m).value());

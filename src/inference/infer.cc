@@ -87,6 +87,7 @@ class Pipeline {
         report_.phases.back().matched = P.num_objects() - before;
       }
     }
+    if (options_.use_physics && options_.rest_on_supports) report_.contact = rest_on_supports(options_, model_, &P, &S);
     report_.terms_after = model_.terms(StateView(S));
     report_.total_after = model_.total(StateView(S));
     report_.proposals = sampler.stats().proposals;
@@ -175,6 +176,9 @@ InferResult infer(const Scene& scene, const InferOptions& options) {
                       {"matched", p.matched}});
   result.scene.meta["seed"] = options.seed;
   result.scene.meta["phases"] = phases;
+  result.scene.meta["contact"] = {{"moved", r.contact.moved},
+                                   {"supports_added", r.contact.supports_added},
+                                   {"max_shift_m", r.contact.max_shift_m}};
   result.scene.meta["ablation"] = {{"use_hoi", options.use_hoi}, {"use_physics", options.use_physics}};
   return result;
 }

@@ -12,6 +12,7 @@
 
 #include "energy/model.h"
 #include "inference/options.h"
+#include "inference/relations.h"
 #include "inference/sampler.h"
 #include "scene/scene.h"
 
@@ -30,6 +31,7 @@ struct InferReport {
   double total_before = 0.0, total_after = 0.0;  // weighted
   std::vector<PhaseReport> phases;
   std::int64_t proposals = 0;
+  ContactReport contact;  // the final contact step (options.rest_on_supports)
   std::vector<TraceRow> trace;  // when options.record_trace
 };
 

@@ -188,7 +188,7 @@ void InferOptions::apply_json(const nlohmann::json& config, Fail&& fail) {
     field = static_cast<int>(whole_count(*it, kMaxIterations, pointer, fail));
     flat.erase(it);
   });
-  for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace", "/objects_2d_hull"}) {
+  for (const char* name : {"/seed", "/use_hoi", "/use_physics", "/record_trace", "/objects_2d_hull", "/rest_on_supports"}) {
     auto it = flat.find(name);
     if (it == flat.end()) continue;
     const std::string key = std::string(name).substr(1);
@@ -199,6 +199,7 @@ void InferOptions::apply_json(const nlohmann::json& config, Fail&& fail) {
       (key == "use_hoi"       ? use_hoi
        : key == "use_physics" ? use_physics
        : key == "record_trace" ? record_trace
+       : key == "rest_on_supports" ? rest_on_supports
                               : objects_2d_hull) = it->get<bool>();
     }
     flat.erase(it);
@@ -239,6 +240,7 @@ nlohmann::json InferOptions::to_json() const {
   flat["/use_physics"] = use_physics;
   flat["/record_trace"] = record_trace;
   flat["/objects_2d_hull"] = objects_2d_hull;
+  flat["/rest_on_supports"] = rest_on_supports;
   return flat.unflatten();
 }
 

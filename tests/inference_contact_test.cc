@@ -1,0 +1,125 @@
+// The final contact step (inference/relations.h, rest_on_supports): after it every object
+// with a floor or object parent touches it, an unsupported object falls onto the box below
+// it, and an object in a person's hands stays where it is.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "energy/model.h"
+#include "inference/convert.h"
+#include "inference/infer.h"
+#include "inference/relations.h"
+#include "synth/builder.h"
+
+namespace holistic {
+namespace {
+
+// Largest |bottom - parent top| over the object edges on the floor or an object (m).
+double worst_gap(const Problem& p, const SceneState& s) {
+  double worst = 0;
+  for (const SupportEdge& e : p.support) {
+    if (!p.is_object_node(e.child) || e.parent == ParentKind::kWall) continue;
+    const double top = e.parent == ParentKind::kFloor ? s.layout.bottom_z() : s.objects[e.parent_object].top_z();
+    worst = std::max(worst, std::abs(s.objects[p.object_index(e.child)].bottom_z() - top));
+  }
+  return worst;
+}
+
+const SupportEdge* edge_of(const Problem& p, int object) {
+  for (const SupportEdge& e : p.support)
+    if (e.child == p.object_node(object)) return &e;
+  return nullptr;
+}
+
+struct Office {
+  ConvertedScene c;
+  int laptop = -1, desk = -1, chair = -1;
+};
+
+Office office() {
+  const Scene truth = make_office_scene();
+  Office o{to_problem(truth, CategoryTable::builtin())};
+  o.laptop = truth.find_object("laptop1");
+  o.desk = truth.find_object("desk1");
+  o.chair = truth.find_object("chair1");
+  return o;
+}
+
+TEST(Contact, FloatingAndSunkObjectsEndOnTheirParents) {
+  Office o = office();
+  ASSERT_GE(o.laptop, 0);
+  ASSERT_GE(o.chair, 0);
+  EXPECT_LT(worst_gap(o.c.problem, o.c.state), 1e-9);  // the truth rests
+  o.c.state.objects[o.laptop].center.z() += 0.08;       // floats over the desk
+  o.c.state.objects[o.chair].center.z() -= 0.05;        // sunk into the floor
+  ASSERT_NEAR(worst_gap(o.c.problem, o.c.state), 0.08, 1e-9);
+  const InferOptions options;
+  EnergyModel model(options.weights);
+  model.bind(o.c.problem, o.c.state);
+  const ContactReport r = rest_on_supports(options, model, &o.c.problem, &o.c.state);
+  EXPECT_LT(worst_gap(o.c.problem, o.c.state), 0.005);
+  EXPECT_GE(r.moved, 2);
+  EXPECT_EQ(r.supports_added, 0);
+  EXPECT_GT(r.max_shift_m, 0.04);
+  // The model was told of every move: its cached total equals a fresh one's.
+  EnergyModel fresh(options.weights);
+  fresh.bind(o.c.problem, o.c.state);
+  EXPECT_NEAR(model.total(StateView(o.c.state)), fresh.total(StateView(o.c.state)), 1e-9);
+}
+
+TEST(Contact, AnUnsupportedObjectFallsOntoTheBoxBelowIt) {
+  Office o = office();
+  std::erase_if(o.c.problem.support, [&](const SupportEdge& e) { return e.child == o.c.problem.object_node(o.laptop); });
+  o.c.problem.hoi.clear();  // nobody holds it
+  o.c.state.objects[o.laptop].center.z() += 0.12;
+  const InferOptions options;
+  EnergyModel model(options.weights);
+  model.bind(o.c.problem, o.c.state);
+  const ContactReport r = rest_on_supports(options, model, &o.c.problem, &o.c.state);
+  EXPECT_EQ(r.supports_added, 1);
+  const SupportEdge* e = edge_of(o.c.problem, o.laptop);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->parent, ParentKind::kObject);
+  EXPECT_EQ(e->parent_object, o.desk);
+  EXPECT_NEAR(o.c.state.objects[o.laptop].bottom_z(), o.c.state.objects[o.desk].top_z(), 0.005);
+}
+
+TEST(Contact, AHeldObjectStaysInTheHands) {
+  Office o = office();
+  std::erase_if(o.c.problem.support, [&](const SupportEdge& e) { return e.child == o.c.problem.object_node(o.laptop); });
+  o.c.problem.hoi = {HoiEdge{0, kHold, o.laptop}};
+  o.c.state.objects[o.laptop].center.z() += 0.3;
+  const YawBox before = o.c.state.objects[o.laptop];
+  const InferOptions options;
+  EnergyModel model(options.weights);
+  model.bind(o.c.problem, o.c.state);
+  const ContactReport r = rest_on_supports(options, model, &o.c.problem, &o.c.state);
+  EXPECT_EQ(r.supports_added, 0);
+  EXPECT_EQ(edge_of(o.c.problem, o.laptop), nullptr);
+  EXPECT_EQ(o.c.state.objects[o.laptop].center, before.center);
+}
+
+// Whole inference: with the step (the default) every object of a perturbed random scene
+// rests; the option turns it off and meta.contact says what it did.
+TEST(Contact, InferRestsEveryObjectUnlessTurnedOff) {
+  for (std::uint64_t seed : {3u, 7u}) {
+    const Scene truth = make_random_scene(10, 1, seed);
+    PerturbOptions perturb;
+    perturb.seed = seed;
+    const Scene start = perturb_scene(truth, perturb);
+    InferOptions options;
+    options.phase1.iterations = options.phase3.iterations = 3000;
+    const InferResult on = infer(start, options);
+    options.rest_on_supports = false;
+    const InferResult off = infer(start, options);
+    EXPECT_EQ(off.scene.meta["contact"]["moved"], 0);
+    EXPECT_GT(on.scene.meta["contact"]["moved"].get<int>(), 0) << seed;
+    const ConvertedScene c = to_problem(on.scene, CategoryTable::builtin());
+    EXPECT_LT(worst_gap(c.problem, c.state), 0.005) << seed;
+    const ConvertedScene d = to_problem(off.scene, CategoryTable::builtin());
+    EXPECT_GT(worst_gap(d.problem, d.state), 0.005) << seed;
+  }
+}
+
+}  // namespace
+}  // namespace holistic
