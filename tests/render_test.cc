@@ -160,6 +160,33 @@ TEST(Overlay, DrawsOnTheInputImage) {
   EXPECT_TRUE(named);
 }
 
+// The detectors' boxes of classes without a category (meta.detect.left_out_boxes) are
+// drawn dashed grey; malformed entries are skipped, not fatal.
+TEST(Overlay, LeftOutDetectionsAreDrawnDashed) {
+  Scene s = one_box_scene();
+  s.meta["detect"]["left_out_boxes"] = nlohmann::json::array(
+      {{{"class", "clock"}, {"bbox", {40, 40, 120, 100}}, {"score", 0.4}},
+       {{"class", "bad"}, {"bbox", {50, 50, 10, 10}}},   // corners out of order
+       {{"class", "bad"}, {"bbox", {1, 2, 3}}},          // three numbers
+       {{"bbox", {1, 2, 3, 4}}},                          // no class
+       "not an object"});
+  const std::vector<LeftOutBox> boxes = left_out_boxes(s);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].label, "clock");
+  EXPECT_EQ(boxes[0].box.x2, 120);
+  const cv::Mat with = render_overlay(s, cv::Mat());
+  s.meta.erase("detect");
+  const cv::Mat without = render_overlay(s, cv::Mat());
+  EXPECT_GT(nearest_colour(without, 80, 100, kLeftOutColour.bgr()), 30);
+  // The bottom edge at y = 100, faint (blended), somewhere along its dashes; the caption
+  // above the box.
+  int changed = 0;
+  for (int x = 40; x <= 120; ++x) changed += colour_distance(with.at<cv::Vec3b>(100, x), without.at<cv::Vec3b>(100, x)) > 10;
+  EXPECT_GT(changed, 20);
+  EXPECT_LT(changed, 81);  // dashed, not solid
+  EXPECT_GT(cv::norm(with(cv::Rect(40, 20, 60, 18)), without(cv::Rect(40, 20, 60, 18))), 100);
+}
+
 TEST(Overlay, SegmentsCrossingTheNearPlaneAreClippedNotMirrored) {
   Camera cam;
   cam.K << 500, 0, 320, 0, 500, 240, 0, 0, 1;

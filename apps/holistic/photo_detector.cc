@@ -139,12 +139,17 @@ Scene observations_from_detections(const std::string& image, const PhotoDetectio
   // (animals, vehicles, food, ...) are left out rather than kept with the generic prior.
   const CategoryTable& table = CategoryTable::builtin();
   std::map<std::string, int> left_out;
+  json left_out_boxes = json::array();  // for the overlay (render/overlay.h)
   if (o.contains("objects") && o["objects"].is_array())
     for (const json& e : o["objects"]) {
       const std::string cls = e.contains("class") && e["class"].is_string() ? e["class"].get<std::string>() : "";
       if (cls == "person") continue;  // people come from the pose model's keypoints
       if (!cls.empty() && table.find(cls) == table.unknown_index()) {
         ++left_out[cls];
+        json b = {{"class", cls}};
+        if (e.contains("bbox")) b["bbox"] = e["bbox"];
+        if (e.contains("score")) b["score"] = e["score"];
+        left_out_boxes.push_back(std::move(b));
         continue;
       }
       boxes.push_back(e);
@@ -196,6 +201,7 @@ Scene observations_from_detections(const std::string& image, const PhotoDetectio
                                  "\" detection" + (n > 1 ? "s" : "") + ": the category table has no such category");
   s.meta["detect"] = {{"models", o.value("models", json::object())},
                       {"left_out", left_out},
+                      {"left_out_boxes", left_out_boxes},
                       {"objects", boxes.size()},
                       {"people", people.size()}};
   return s;

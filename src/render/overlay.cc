@@ -80,6 +80,28 @@ void floor_grid(cv::Mat& img, const Camera& cam, const YawBox& room, int thickne
 
 }  // namespace
 
+std::vector<LeftOutBox> left_out_boxes(const Scene& scene) {
+  std::vector<LeftOutBox> out;
+  const nlohmann::json& meta = scene.meta;
+  if (!meta.is_object() || !meta.contains("detect") || !meta["detect"].is_object()) return out;
+  const nlohmann::json& d = meta["detect"];
+  if (!d.contains("left_out_boxes") || !d["left_out_boxes"].is_array()) return out;
+  for (const nlohmann::json& e : d["left_out_boxes"]) {
+    if (!e.is_object() || !e.contains("class") || !e["class"].is_string() || !e.contains("bbox")) continue;
+    const nlohmann::json& b = e["bbox"];
+    if (!b.is_array() || b.size() != 4) continue;
+    double v[4];
+    bool ok = true;
+    for (int k = 0; k < 4; ++k) {
+      ok = ok && b[k].is_number() && std::isfinite(b[k].get<double>());
+      v[k] = ok ? b[k].get<double>() : 0.0;
+    }
+    if (!ok || !(v[0] <= v[2] && v[1] <= v[3])) continue;
+    out.push_back({e["class"].get<std::string>(), Rect2{v[0], v[1], v[2], v[3]}});
+  }
+  return out;
+}
+
 cv::Size overlay_size(const Scene& scene) {
   if (scene.image && scene.image->width > 0 && scene.image->height > 0)
     return cv::Size(scene.image->width, scene.image->height);
@@ -133,6 +155,16 @@ cv::Mat render_overlay(const Scene& scene, const cv::Mat& background, const Over
       draw_line(layer, {r.x2, r.y1}, {r.x2, r.y2}, category_colour(o.category).bgr(), pen.thin);
       draw_line(layer, {r.x2, r.y2}, {r.x1, r.y2}, category_colour(o.category).bgr(), pen.thin);
       draw_line(layer, {r.x1, r.y2}, {r.x1, r.y1}, category_colour(o.category).bgr(), pen.thin);
+    }
+    // The photo detectors' boxes of classes the category table lacks (meta.detect),
+    // dashed grey: what was seen and not used.
+    for (const LeftOutBox& b : left_out_boxes(scene)) {
+      const Rect2& r = b.box;
+      const cv::Scalar grey = kLeftOutColour.bgr();
+      draw_dashed_line(layer, {r.x1, r.y1}, {r.x2, r.y1}, grey, pen.thin);
+      draw_dashed_line(layer, {r.x2, r.y1}, {r.x2, r.y2}, grey, pen.thin);
+      draw_dashed_line(layer, {r.x2, r.y2}, {r.x1, r.y2}, grey, pen.thin);
+      draw_dashed_line(layer, {r.x1, r.y2}, {r.x1, r.y1}, grey, pen.thin);
     }
     for (size_t i = 0; i < scene.humans.size(); ++i) {
       const Keypoints2& k = scene.humans[i].keypoints;
@@ -188,6 +220,10 @@ cv::Mat render_overlay(const Scene& scene, const cv::Mat& background, const Over
       captions.push_back({object_caption(o), cv::Point(static_cast<int>(r.x1), static_cast<int>(r.y1) - 18), colour});
     }
   }
+  if (opt.observations)
+    for (const LeftOutBox& b : left_out_boxes(scene))
+      captions.push_back({b.label + " (left out)", cv::Point(static_cast<int>(b.box.x1), static_cast<int>(b.box.y1) - 18),
+                          kLeftOutColour});
   for (const SceneObject& o : scene.objects)
     if (!o.box3d && o.bbox2d)
       captions.push_back({object_caption(o) + " (2D only)",

@@ -2,6 +2,9 @@
 // format's image frame: (0,0) at the top-left corner, u right, v down).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "geometry/camera.h"
@@ -23,6 +26,16 @@ cv::Mat neutral_canvas(cv::Size size);
 // division by a negative depth would give.
 bool project_segment(const Camera& camera, const Vec3& a_world, const Vec3& b_world, Vec2* a_px,
                      Vec2* b_px, double near_m = Camera::kNearM);
+
+// A photo detector's box of a class the category table has no category for, as
+// `holistic detect` records it in meta.detect.left_out_boxes (docs/scene-format.md).
+struct LeftOutBox {
+  std::string label;
+  Rect2 box;  // pixels
+};
+// Those of `scene`; entries that are not {"class": string, "bbox": [x1, y1, x2, y2]} with
+// finite, ordered corners are skipped.
+std::vector<LeftOutBox> left_out_boxes(const Scene& scene);
 
 struct OverlayOptions {
   const Scene* truth = nullptr;   // --compare: drawn dashed in kTruthColour

@@ -33,6 +33,7 @@ Rgb human_colour(int index);
 inline constexpr Rgb kTruthColour{40, 230, 90};
 // Interaction lines.
 inline constexpr Rgb kInteractionColour{255, 220, 60};
+inline constexpr Rgb kLeftOutColour{175, 175, 175};  // detections that were not used
 
 // The category's name for labels: the object's label, with '_' shown as a space.
 std::string display_label(const SceneObject& object);
