@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -335,6 +336,28 @@ TEST(Cli, DetectAndRunOnAPhotoAlone) {
   const Result again = run("detect " + photo + " --K " + K + " -o " + (dir / "obs2.json").string() + " -q");
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_EQ(slurp(dir / "obs.json"), slurp(dir / "obs2.json"));
+  // run on those detections: every object rests on the floor or on another object
+  // within 5 cm, or has a wall as its parent (inference's contact step), and none is
+  // left without a parent (the photo has no one holding anything).
+  const Result ro = run("run " + (dir / "obs.json").string() + " -o " + (dir / "objects.json").string() + " -q");
+  ASSERT_EQ(ro.code, 0) << ro.out;
+  const nlohmann::json placed = nlohmann::json::parse(slurp(dir / "objects.json"));
+  const auto& room = placed["layout"]["box3d"];
+  const double floor_z = room["center"][2].get<double>() - 0.5 * room["size"][2].get<double>();
+  std::map<std::string, double> top;
+  for (const auto& o : placed["objects"])
+    top[o["id"]] = o["box3d"]["center"][2].get<double>() + 0.5 * o["box3d"]["size"][2].get<double>();
+  int resting = 0;
+  for (const auto& o : placed["objects"]) {
+    const double bottom = o["box3d"]["center"][2].get<double>() - 0.5 * o["box3d"]["size"][2].get<double>();
+    for (const auto& r : placed["relations"]["support"]) {
+      if (r["child"] != o["id"]) continue;
+      const std::string parent = r["parent"];
+      resting += parent == "wall" || std::abs(bottom - (parent == "floor" ? floor_z : top.at(parent))) <= 0.05;
+    }
+  }
+  EXPECT_GE(placed["objects"].size(), 3u);
+  EXPECT_EQ(resting, static_cast<int>(placed["objects"].size())) << slurp(dir / "objects.json");
   // run on the photo alone: people from the pose model on a COCO photo.
   const std::string people = (holistic::testing::shared_dir() / "data/coco-keypoints/000000196141.jpg").string();
   const Result r = run("run " + people + " -o " + (dir / "out.json").string() + " -q");
