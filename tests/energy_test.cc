@@ -75,6 +75,27 @@ TEST(SupportTerm, HandComputedTwoObjectScene) {
   EXPECT_NEAR(term.local(StateView(s.S), s.P.object_node(0)), 0.6, 1e-12);  // as the parent
 }
 
+// A wall-supported box scores the mean distance of its two corners nearest a wall: a
+// panel square to the wall at d scores d; turned by theta about its centre so that one
+// corner touches, the other corner is w sin(theta) away and it scores half that.
+TEST(SupportTerm, WallDistanceIsTheNearSidesNotOneCorners) {
+  const YawBox room{Vec3(0, 3, 0), Vec3(4, 6, 2.8), 0};  // walls at x = +-2, y = 0 and 6
+  const double w = 0.8, depth = 0.04, d = 0.1;
+  const YawBox square{Vec3(0, 6 - d - depth / 2, 0.5), Vec3(w, depth, 0.6), 0};
+  EXPECT_NEAR(distance_to_nearest_wall(square, room), d, 1e-12);
+  const double theta = 0.2;
+  YawBox turned = square;
+  turned.yaw = theta;
+  // Its corner reach toward +y is (w sin + depth cos) / 2 from the centre: put one on the wall.
+  const double half_reach = 0.5 * (w * std::sin(theta) + depth * std::cos(theta));
+  turned.center.y() = 6 - half_reach;
+  EXPECT_NEAR(distance_to_nearest_wall(turned, room), 0.5 * w * std::sin(theta), 1e-12);
+  // Through the wall counts as a distance too.
+  YawBox through = square;
+  through.center.y() += d + 0.05;
+  EXPECT_NEAR(distance_to_nearest_wall(through, room), 0.05, 1e-12);
+}
+
 TEST(CollisionTerm, HandComputedOverlapAndOutside) {
   TwoObjects s;
   // Sink the cube 0.2 m into the table: overlap 0.2 (x) * 0.4 (y) * 0.1 (z) = 0.008 m^3.

@@ -56,21 +56,24 @@ TEST(RealBench, PerturbedStartImproves3dOnEveryRecording) {
   for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd", "all"}) {
     const RealMetrics& start = group(p, g)[kInitialState];
     const RealMetrics& full = group(p, g)[kFullModel];
-    // Measured (2026-12-18, with the final contact step): Scene04 0.286 -> 0.433,
-    // Scene13 0.207 -> 0.355, SUN RGB-D 0.403 -> 0.486; depth 0.319 -> 0.272,
-    // 0.287 -> 0.233, 0.181 -> 0.168 m. Exact contact on the estimated floor gives SUN
-    // RGB-D's depth back 0.018 m of its gain (0.150 m without: rest_on_supports false)
-    // and Scene13 0.024 of 3D IoU (0.331 without).
+    // Measured (2026-12-18, with the final contact step and the wall term's whole side):
+    // Scene04 0.286 -> 0.433, Scene13 0.207 -> 0.363, SUN RGB-D 0.403 -> 0.486; depth
+    // 0.319 -> 0.272, 0.287 -> 0.225, 0.181 -> 0.168 m. Exact contact on the estimated
+    // floor gives SUN RGB-D's depth back 0.018 m of its gain (0.150 m without:
+    // rest_on_supports false).
     EXPECT_GT(full.iou3d, start.iou3d + 0.07) << g;
     EXPECT_LT(full.depth_m, start.depth_m - 0.01) << g;
     EXPECT_GT(full.iou2d, start.iou2d + 0.25) << g;
   }
   const RealMetrics& all = group(p, "all")[kFullModel];
   const RealMetrics& start = group(p, "all")[kInitialState];
-  EXPECT_GT(all.iou3d, 0.40);   // 0.407 (0.397 without the contact step)
-  EXPECT_LT(all.depth_m, 0.25); // 0.240
-  EXPECT_LT(all.pose3d_m, start.pose3d_m - 0.01);  // 0.397 -> 0.379
+  EXPECT_GT(all.iou3d, 0.40);   // 0.410 (0.397 without the contact step)
+  EXPECT_LT(all.depth_m, 0.25); // 0.237
+  EXPECT_LT(all.pose3d_m, start.pose3d_m - 0.02);  // 0.397 -> 0.368
   EXPECT_LT(group(p, "i3db/Scene04")[kFullModel].pose3d_m, group(p, "i3db/Scene04")[kInitialState].pose3d_m - 0.03);
+  // Scene13's people improve too (0.376 -> 0.361 m; 0.383 before the wall term scored
+  // a side rather than a corner).
+  EXPECT_LT(group(p, "i3db/Scene13")[kFullModel].pose3d_m, group(p, "i3db/Scene13")[kInitialState].pose3d_m);
   // Physics helps the objects (3D IoU 0.372 without, depth 0.250) and the people (0.482).
   EXPECT_GT(all.iou3d, group(p, "all")[kWithoutPhysics].iou3d + 0.01);
   EXPECT_LT(all.depth_m, group(p, "all")[kWithoutPhysics].depth_m);
@@ -98,17 +101,13 @@ TEST(RealBench, AdultScaledI3dbPeopleImproveAndLandAtTheirDepth) {
   EXPECT_LT(std::abs(o[kFullModel].iou3d - o[kInitialState].iou3d), 0.01);
 }
 
-// Known shortfalls of the perturbed route (docs/benchmark.md): as recorded, Scene13's
-// people end a little worse than they started (0.376 -> 0.383 m; the adult stature prior
-// grows its small people and slides them away); without the interactions the objects are
-// a little better (3D IoU 0.416 vs 0.407: a seat's sit anchor sits higher on i3DB's
-// floor-cut couch boxes than on real ones). Strict: whoever fixes one turns its check
-// around.
+// Known shortfall of the perturbed route (docs/benchmark.md): without the interactions
+// the objects are a little better (3D IoU 0.422 vs 0.410: a seat's sit anchor sits higher
+// on i3DB's floor-cut couch boxes than on real ones). Strict: whoever fixes it turns the
+// check around.
 TEST(RealBench, PerturbedKnownShortfalls) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed"), "all");
-  const auto& s13 = group(route("perturbed"), "i3db/Scene13");
-  EXPECT_GT(s13[kFullModel].pose3d_m, s13[kInitialState].pose3d_m) << "Scene13's pose now improves: flip";
   EXPECT_GT(all[kWithoutHoi].iou3d, all[kFullModel].iou3d) << "interactions now help 3D IoU: flip";
 }
 

@@ -25,18 +25,35 @@ double distance_to_nearest_wall(const YawBox& box, const YawBox& layout) {
   double c, s;
   cached_sincos(-layout.yaw, &s, &c);
   const ConvexPolygon fp = box.footprint();
-  double best = 1e9;
-  // Per wall, the corner nearest to it decides the gap (negative when through the wall).
-  double gap[4] = {1e9, 1e9, 1e9, 1e9};
-  for (int k = 0; k < fp.n; ++k) {
+  // Footprint corners in the room's frame.
+  Vec2 p[4];
+  for (int k = 0; k < 4; ++k) {
     const double dx = fp.v[k].x() - layout.center.x(), dy = fp.v[k].y() - layout.center.y();
-    const double lx = c * dx - s * dy, ly = s * dx + c * dy;
-    gap[0] = std::min(gap[0], 0.5 * layout.size.x() - lx);
-    gap[1] = std::min(gap[1], lx + 0.5 * layout.size.x());
-    gap[2] = std::min(gap[2], 0.5 * layout.size.y() - ly);
-    gap[3] = std::min(gap[3], ly + 0.5 * layout.size.y());
+    p[k] = Vec2(c * dx - s * dy, s * dx + c * dy);
   }
-  for (double g : gap) best = std::min(best, std::abs(g));
+  // Per wall (outward normal n, offset h), the box's side facing it (the footprint edge
+  // whose outward normal is nearest n) decides: the mean distance of its two corners,
+  // negative ones (through the wall) counted by their size. Resting against a wall is a
+  // whole side's, so a panel turned off the wall with one corner on it still pays for
+  // the other.
+  const Vec2 normals[4] = {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)};
+  const double offsets[4] = {0.5 * layout.size.x(), 0.5 * layout.size.x(), 0.5 * layout.size.y(),
+                             0.5 * layout.size.y()};
+  double best = 1e9;
+  for (int w = 0; w < 4; ++w) {
+    int side = 0;
+    double facing = -INFINITY;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 e = p[(k + 1) % 4] - p[k];
+      const double f = normals[w].dot(Vec2(e.y(), -e.x())) / std::max(e.norm(), 1e-12);  // CCW: outward
+      if (f > facing) {
+        facing = f;
+        side = k;
+      }
+    }
+    const double g0 = offsets[w] - normals[w].dot(p[side]), g1 = offsets[w] - normals[w].dot(p[(side + 1) % 4]);
+    best = std::min(best, 0.5 * (std::abs(g0) + std::abs(g1)));
+  }
   return best;
 }
 

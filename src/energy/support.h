@@ -5,7 +5,7 @@
 // (pelvis minus kSeatDropM) rests on the seat surface (the box top, or lower for seats
 // with a backrest: ObjectObservation::seat_height_fraction), with a 0.3 m square contact
 // patch under the pelvis as the child's footprint. A wall-supported object scores the
-// distance from its footprint to the nearest wall instead of E_o.
+// distance from its footprint's side nearest a wall to that wall instead of E_o.
 #pragma once
 
 #include "energy/term.h"
@@ -27,7 +27,9 @@ class SupportTerm final : public FactorTerm {
   const Problem* problem_ = nullptr;
 };
 
-// Distance (m) from the footprint of `box` to the nearest wall of `layout`.
+// Distance (m) from the footprint of `box` to the nearest wall of `layout`: the mean
+// distance to that wall of the two corners of the box's side facing it (0 only when the
+// whole side is on it).
 double distance_to_nearest_wall(const YawBox& box, const YawBox& layout);
 
 }  // namespace holistic

@@ -336,6 +336,17 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
       // The box on its support: moved up or down (or onto the wall) after a slide by k.
       auto onto_support = [&](YawBox b) {
         if (wall) {
+          // A panel (a picture, a mirror: under 15 cm deep and a third as deep as wide)
+          // lies flat on the wall, its thin side along the wall's normal: the 2D term may
+          // turn it to make up for a camera or wall a little off, which its image hardly
+          // shows.
+          const double thin = std::min(b.size.x(), b.size.y()), wide = std::max(b.size.x(), b.size.y());
+          if (thin < 0.15 && thin < wide / 3) {
+            const NearestWall w0 = nearest_wall(b, state->layout);
+            const double normal = std::atan2(w0.n.y(), w0.n.x());
+            const double flat = b.size.y() <= b.size.x() ? normal - 0.5 * M_PI : normal;
+            b.yaw = flat + M_PI * std::round((b.yaw - flat) / M_PI);
+          }
           const NearestWall w = nearest_wall(b, state->layout);
           b.center.head<2>() += (w.wall - w.reach) * w.n;
         } else {
@@ -345,7 +356,9 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
       };
       auto rested = [&](double k) { return onto_support(k == 1.0 ? box : slid(box, k)); };
       const YawBox straight = rested(1.0);
-      if ((straight.center - box.center).norm() <= kContactToleranceM) continue;
+      if ((straight.center - box.center).norm() <= kContactToleranceM &&
+          std::abs(std::remainder(straight.yaw - box.yaw, M_PI)) < 1e-3)
+        continue;
       // The image fixes a box only up to a slide, the support only its height (or its
       // wall side): of the slides between none and the one that alone would rest it, the
       // cheapest under the model.
