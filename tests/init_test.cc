@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "energy/support.h"
 #include "init/adapters.h"
@@ -456,6 +457,44 @@ TEST(Adapters, ImageSizeFromPngHeader) {
   EXPECT_EQ(w, 640);
   EXPECT_EQ(h, 480);
   EXPECT_FALSE(read_image_size((d / "missing.png").string(), &w, &h, &err));
+  fs::remove_all(d);
+}
+
+// A JPEG's size is the upright image's: an EXIF orientation of 5..8 (a quarter turn, as
+// phones write) swaps width and height, as the photo detectors and OpenCV's reader turn
+// the image; 1..4, no EXIF or a broken EXIF block keep the header's.
+TEST(Adapters, ImageSizeFromJpegHeaderWithExifOrientation) {
+  const fs::path d = temp_dir();
+  auto jpeg = [](int orientation, bool little_endian, bool broken) {
+    std::string tiff = little_endian ? std::string("II\x2a\0\x08\0\0\0", 8) : std::string("MM\0\x2a\0\0\0\x08", 8);
+    auto u16 = [&](int v) {
+      return little_endian ? std::string{char(v & 0xFF), char(v >> 8)} : std::string{char(v >> 8), char(v & 0xFF)};
+    };
+    tiff += u16(1);                                        // one IFD entry
+    tiff += u16(0x0112) + u16(3) + (little_endian ? std::string("\x01\0\0\0", 4) : std::string("\0\0\0\x01", 4));
+    tiff += u16(orientation) + std::string(2, '\0');
+    if (broken) tiff.resize(12);                           // the entry cut off
+    const std::string app1 = std::string("Exif\0\0", 6) + tiff;
+    std::string out = "\xFF\xD8";
+    out += "\xFF\xE1";
+    out += char((app1.size() + 2) >> 8);
+    out += char((app1.size() + 2) & 0xFF);
+    out += app1;
+    // SOF0: length 17, precision 8, height 480, width 640, 3 components.
+    out += std::string("\xFF\xC0\x00\x11\x08\x01\xE0\x02\x80\x03", 10) + std::string(9, '\x01');
+    out += "\xFF\xD9";
+    return out;
+  };
+  for (const auto& [orientation, le, broken, w_expected] :
+       {std::tuple{1, true, false, 640}, std::tuple{3, false, false, 640}, std::tuple{6, true, false, 480},
+        std::tuple{8, false, false, 480}, std::tuple{6, true, true, 640}, std::tuple{9, true, false, 640}}) {
+    write_file(d / "x.jpg", jpeg(orientation, le, broken));
+    int w = 0, h = 0;
+    std::string err;
+    ASSERT_TRUE(read_image_size((d / "x.jpg").string(), &w, &h, &err)) << err;
+    EXPECT_EQ(w, w_expected) << orientation << (le ? " II" : " MM") << (broken ? " broken" : "");
+    EXPECT_EQ(h, w_expected == 640 ? 480 : 640);
+  }
   fs::remove_all(d);
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "init/adapters_internal.h"
 #include "scene/categories.h"
@@ -101,9 +102,45 @@ namespace {
 std::uint32_t be16(const unsigned char* p) { return (p[0] << 8) | p[1]; }
 std::uint32_t be32(const unsigned char* p) { return (std::uint32_t(p[0]) << 24) | (p[1] << 16) | (p[2] << 8) | p[3]; }
 
-// JPEG: the frame header (SOFn) holds height then width.
+// The EXIF orientation (1..8) in an APP1 segment's payload; 1 when it is not EXIF or
+// holds no valid orientation tag. Every offset is checked against the payload.
+int exif_orientation(const std::vector<unsigned char>& p) {
+  static const unsigned char kExif[6] = {'E', 'x', 'i', 'f', 0, 0};
+  if (p.size() < 14 || !std::equal(kExif, kExif + 6, p.begin())) return 1;
+  const unsigned char* t = p.data() + 6;
+  const std::size_t n = p.size() - 6;
+  bool le;
+  if (t[0] == 'I' && t[1] == 'I')
+    le = true;
+  else if (t[0] == 'M' && t[1] == 'M')
+    le = false;
+  else
+    return 1;
+  auto u16 = [&](std::size_t o) -> std::uint32_t { return le ? t[o] | (t[o + 1] << 8) : (t[o] << 8) | t[o + 1]; };
+  auto u32 = [&](std::size_t o) -> std::uint32_t {
+    return le ? u16(o) | (u16(o + 2) << 16) : (u16(o) << 16) | u16(o + 2);
+  };
+  if (u16(2) != 42) return 1;
+  const std::uint32_t ifd = u32(4);
+  if (ifd > n || n - ifd < 2) return 1;
+  const std::uint32_t count = u16(ifd);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::size_t e = ifd + 2 + 12 * std::size_t(i);
+    if (e + 12 > n) return 1;
+    if (u16(e) == 0x0112) {
+      const std::uint32_t v = u16(e + 8);
+      return v >= 1 && v <= 8 ? static_cast<int>(v) : 1;
+    }
+  }
+  return 1;
+}
+
+// JPEG: the frame header (SOFn) holds height then width; an EXIF orientation of 5 to 8
+// (a quarter turn) swaps them, as the upright image the detectors and OpenCV's reader
+// see has them swapped.
 bool jpeg_size(std::istream& in, int* w, int* h) {
   unsigned char b[8];
+  int orientation = 1;
   in.seekg(2);
   while (in.read(reinterpret_cast<char*>(b), 2)) {
     if (b[0] != 0xFF) return false;
@@ -121,7 +158,15 @@ bool jpeg_size(std::istream& in, int* w, int* h) {
       if (!in.read(reinterpret_cast<char*>(b), 5)) return false;
       *h = static_cast<int>(be16(b + 1));
       *w = static_cast<int>(be16(b + 3));
+      if (orientation >= 5) std::swap(*w, *h);
       return *w > 0 && *h > 0;  // 16 bits: within kMaxImageSide
+    }
+    if (m == 0xE1 && orientation == 1) {  // APP1: EXIF (its first one counts)
+      std::vector<unsigned char> payload(len - 2);
+      if (!in.read(reinterpret_cast<char*>(payload.data()), static_cast<std::streamsize>(payload.size())))
+        return false;
+      orientation = exif_orientation(payload);
+      continue;
     }
     in.seekg(len - 2, std::ios::cur);
   }
