@@ -92,6 +92,20 @@ TEST(BatchPlan, ExpandsFoldersListsAndTotal3dFolders) {
   EXPECT_EQ(p.problems[0].path, (d / "empty").string());
   EXPECT_NE(p.problems[0].message.find("no *.json"), std::string::npos) << p.problems[0].message;
 
+  // A folder of photos and no documents: its photos; beside documents, photos are their
+  // images, not inputs.
+  touch(d / "photos/IMG_2.JPG");
+  touch(d / "photos/img_1.png");
+  touch(d / "photos/notes.md");
+  touch(d / "docs/a.jpg");
+  const BatchPlan ph = plan_batch({(d / "photos").string(), (d / "docs").string()});
+  ASSERT_EQ(ph.inputs.size(), 4u);
+  EXPECT_EQ(ph.inputs[0].name, "IMG_2");
+  EXPECT_EQ(ph.inputs[1].name, "img_1");
+  EXPECT_EQ(ph.inputs[2].name, "a");
+  EXPECT_EQ(fs::path(ph.inputs[2].path).extension(), ".json");
+  EXPECT_TRUE(ph.problems.empty());
+
   const BatchPlan l = plan_batch({(d / "list.txt").string()});
   ASSERT_EQ(l.inputs.size(), 2u);  // relative to the list's folder, blank and # lines skipped
   EXPECT_EQ(l.inputs[0].path, (d / "docs/a.json").string());
@@ -258,6 +272,25 @@ TEST(BatchCli, RenderDrawsEachResultIntoItsFolder) {
   ASSERT_EQ(run("batch " + in.string() + " -o " + out.string() + " --render -q").code, 0);
   EXPECT_TRUE(fs::exists(out / "init/overlay.png"));
   EXPECT_EQ(summary(out)["counts"]["done"], 1);
+}
+
+// Photos through the run route, as `holistic run photo.jpg` (the detectors, when
+// installed): byte-identical results; the infer route refuses a photo by name.
+TEST(BatchCli, PhotosThroughRun) {
+  HOLISTIC_REQUIRE_SHARED();
+  TempDir t("photos");
+  const fs::path photo = testing::shared_dir() / "data/total3d-demo/2/img.jpg";
+  const Result infer = run("batch " + photo.string() + " -o " + (t.path / "inf").string() + " -q");
+  EXPECT_EQ(infer.code, 2) << infer.out;
+  EXPECT_NE(slurp(t.path / "inf/summary.json").find("a photo holds no 3D state"), std::string::npos);
+  if (std::system((testing::source_dir() / "scripts/install-photo-deps").string().append(" --check > /dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << "photo detectors not installed (run: make photo-deps); the infer route's refusal is checked";
+  fs::create_directories(t.path / "photos");
+  fs::copy_file(photo, t.path / "photos/room.jpg");
+  ASSERT_EQ(run("batch " + (t.path / "photos").string() + " --route run -j 2 -o " + (t.path / "out").string() + " -q").code, 0);
+  fs::create_directories(t.path / "single");
+  ASSERT_EQ(run("run " + (t.path / "photos/room.jpg").string() + " -o " + (t.path / "single/room.json").string() + " -q").code, 0);
+  EXPECT_EQ(slurp(t.path / "out/room.json"), slurp(t.path / "single/room.json"));  // same depth: same image path
 }
 
 TEST(BatchCli, Total3dFolderThroughRun) {

@@ -682,6 +682,14 @@ TEST(SceneIoText, NotJsonGivesLineAndColumn) {
   EXPECT_NE(text_error("{\"a\": [1, 2,]}").reason().find("line 1, column 13"), std::string::npos);
 }
 
+// A binary file given as a document (a photo): the reason shows its bytes as \xNN, so the
+// message is printable and can go into summary.json.
+TEST(SceneIoText, BinaryInputGivesAPrintableReason) {
+  const InputError e = text_error(std::string("\xFF\xD8\xFF\xE0\x00\x10JFIF", 10));
+  EXPECT_NE(e.reason().find("\\xFF"), std::string::npos) << e.what();
+  for (const unsigned char c : std::string(e.what())) EXPECT_TRUE(c >= 0x20 && c < 0x7F) << int(c);
+}
+
 TEST(SceneIoText, NanLiteralIsNotJson) {
   const InputError e = text_error("{\"format\": \"holistic-scene/1\",\n \"meta\": {\"x\": NaN}}");
   EXPECT_NE(e.reason().find("line 2, column 16"), std::string::npos) << e.what();

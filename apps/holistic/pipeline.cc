@@ -162,6 +162,8 @@ BatchJobResult batch_document(const BatchInput& in, const std::string& output, b
       r.document = scene_to_text(result.scene);
     } else {
       if (in.total3d) throw InputError(in.path, "", "a Total3D folder holds no 3D state to infer from; use --route run");
+      if (detect_input_kind(in.path) == InputKind::kImage)
+        throw InputError(in.path, "", "a photo holds no 3D state to infer from; use --route run");
       r.document = scene_to_text(infer_file(in.path, infer_options).scene);
     }
   } catch (const InputError& e) {

@@ -3,11 +3,14 @@
 // plan_batch turns the command line's INPUTS into a list of inputs, each with the name
 // its result is written under (OUTDIR/<name>.json, pictures in OUTDIR/<name>/):
 //   - a folder holding detections.json is one Total3D-style input, named after the folder;
-//   - any other folder stands for every *.json directly inside it (sorted by name);
+//   - any other folder stands for every *.json directly inside it (sorted by name), or,
+//     when it holds none, for every photo (*.jpg, *.jpeg, *.png) directly inside it (for
+//     --route run: `holistic run photo.jpg` on each);
 //   - a file ending in .txt or .lst is a list file: one path a line (relative to the list
 //     file's folder; blank lines and lines starting with '#' skipped), each expanded as
 //     an argument is (lists do not nest);
-//   - any other file is one scene document, named after its stem (scene.json -> scene).
+//   - any other file is one input (a scene document, or a photo for --route run), named
+//     after its stem (scene.json -> scene).
 // Names that collide are all lengthened, deterministically and whatever the order of the
 // arguments, by their parent folders joined with "__" (a/init.json and b/init.json
 // become a__init and b__init), as many as it takes; "summary" is reserved for

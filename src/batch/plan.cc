@@ -1,5 +1,6 @@
 // plan_batch: arguments to inputs, and the names their results are written under.
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -25,6 +26,12 @@ bool is_list_file(const fs::path& p) {
   return ext == ".txt" || ext == ".lst";
 }
 
+bool is_photo(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
+}
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return "";
@@ -46,7 +53,14 @@ class Expander {
       for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
         if (e.path().extension() == ".json" && e.is_regular_file(ec)) docs.push_back(e.path().string());
       if (ec) return problem(arg, "cannot list the folder: " + ec.message());
-      if (docs.empty()) return problem(arg, "no *.json directly inside, and no detections.json (not a Total3D folder)");
+      // A folder of photos (and no documents): each photo is an input for `run`. Where
+      // documents are, photos beside them are their images, not inputs.
+      if (docs.empty())
+        for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
+          if (is_photo(e.path()) && e.is_regular_file(ec)) docs.push_back(e.path().string());
+      if (docs.empty())
+        return problem(arg, "no *.json, no photo (*.jpg, *.jpeg, *.png) directly inside, and no detections.json "
+                            "(not a Total3D folder)");
       std::sort(docs.begin(), docs.end());
       for (const std::string& d : docs) add(d, false);
       return;

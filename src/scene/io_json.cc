@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -229,6 +230,19 @@ template <typename LineColumn>
   // Keep nlohmann's description of what it expected, without its own prefix.
   std::string detail = sax.error_what;
   if (auto p = detail.find(": "); p != std::string::npos) detail = detail.substr(p + 2);
+  // nlohmann quotes what it last read, which for a binary file (a photo given as a
+  // document) is raw bytes: shown as \xNN, the message stays printable and valid UTF-8.
+  std::string printable;
+  for (const unsigned char c : detail) {
+    if (c >= 0x20 && c < 0x7F) {
+      printable += static_cast<char>(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      printable += hex;
+    }
+  }
+  detail = printable;
   std::string reason = "not valid JSON at line " + std::to_string(line) + ", column " +
                        std::to_string(column) + ": " + detail;
   if (!sax.error_path.empty()) reason += " (near " + sax.error_path + ")";
