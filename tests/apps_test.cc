@@ -297,6 +297,22 @@ TEST(Cli, LinesCueFromTheImageIsRecordedAndOptional) {
   EXPECT_FALSE(fs::exists(dir / "none.json"));
   const Result bad = run("init " + obs + " -o " + (dir / "none.json").string() + " -q --lines maybe");
   EXPECT_EQ(bad.code, 2) << bad.out;
+  // The lines' room frame squares the furniture to the room (the third Total3D photo: its
+  // cabinet 32 degrees off the room's axes without the lines, square with them).
+  const std::string photo3 = (holistic::testing::shared_dir() / "data/total3d-demo/3").string();
+  auto worst_off_axis_deg = [&](const std::string& flags) {
+    const Result r = run("init " + photo3 + " -o " + (dir / "t3d.json").string() + " -q " + flags);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const nlohmann::json d = nlohmann::json::parse(slurp(dir / "t3d.json"));
+    const double room = d["layout"]["box3d"]["yaw"].get<double>();
+    double worst = 0;
+    for (const auto& o : d["objects"])
+      if (o["label"] == "cabinet" || o["label"] == "desk")
+        worst = std::max(worst, std::asin(std::min(1.0, std::abs(std::sin(2 * (o["box3d"]["yaw"].get<double>() - room))))) * 90 / M_PI);
+    return worst;
+  };
+  EXPECT_LT(worst_off_axis_deg(""), 3.0);
+  EXPECT_GT(worst_off_axis_deg("--lines off"), 20.0);
   fs::remove_all(dir);
 }
 

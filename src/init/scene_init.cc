@@ -106,6 +106,7 @@ bool SceneInitOptions::validate(std::string* error) const {
   }
   for (auto [name, v] : {std::pair{"run_layout_wall_std_m", run_layout_wall_std_m},
                          std::pair{"run_yaw_init_std_rad", run_yaw_init_std_rad},
+                         std::pair{"lines_manhattan_weight", lines_manhattan_weight},
                          std::pair{"estimate_box_std.size_log", estimate_box_std.size_log},
                          std::pair{"estimate_camera_std.angle_rad", estimate_camera_std.angle_rad},
                          std::pair{"estimate_camera_std.height_m", estimate_camera_std.height_m},
@@ -153,6 +154,7 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o, cons
         camera_options.pitch_prior_std_rad = camera_options.roll_prior_std_rad = o.lines.angle_std_rad;
       }
       object_options.room_yaw_rad = layout_options.room_yaw_rad = f.room_yaw_rad;
+      object_options.manhattan_weight = o.lines_manhattan_weight;
     } else {
       rep.warnings.push_back("camera: the image's lines give no room frame (" + f.why +
                              "); the camera comes from the floor evidence alone");

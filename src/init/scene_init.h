@@ -63,6 +63,16 @@ struct SceneInitOptions {
   // camera's pitch and roll priors (lines.angle_std_rad their spread) and the room yaw
   // of the objects and the layout.
   ManhattanOptions lines;
+  // The objects' Manhattan prior (ObjectInitOptions::manhattan_weight) when the lines
+  // found the room frame: that frame is good to a fraction of a degree (docs/photo.md),
+  // the furniture's own vote is not, so it weighs more: 8, so that a box 10 degrees off
+  // the room's axes costs about a nat (0.94; at the vote's weight of 1, 0.12). Measured
+  // 2026-12-18 on the four SUN RGB-D rooms with lines, weights 1 / 4 / 8 / 16: init's 3D
+  // IoU from 2D 0.167 / 0.163 / 0.198 / 0.202, run's 0.178 / 0.174 / 0.223 / 0.213, the
+  // camera's mean roll error 1.20 / 1.30 / 1.41 / 1.61 deg (the floor objects' squared
+  // fits move it). The third Total3D photo's cabinet, 32 degrees off without the lines,
+  // ends square.
+  double lines_manhattan_weight = 8.0;
 
   bool validate(std::string* error) const;
 };
