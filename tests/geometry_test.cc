@@ -258,6 +258,27 @@ TEST(Box, IntersectionVolumeHandValues) {
   EXPECT_NEAR(intersection_volume(a, tiny), 2.25, 1e-6);
 }
 
+// A room 4 x 6 m turned by 30 degrees; a 1 x 0.2 m box square to it, 0.3 m in from its
+// +y wall: that wall, 0.3 m away; turned by 90 degrees, its far side reaches 0.4 m
+// farther.
+TEST(Box, NearestWallHandValues) {
+  const double yaw = M_PI / 6;
+  const Vec2 x(std::cos(yaw), std::sin(yaw)), y(-std::sin(yaw), std::cos(yaw));
+  const YawBox room{Vec3(1, 2, 0), Vec3(4, 6, 3), yaw};
+  const Vec2 at = Vec2(1, 2) + y * (3.0 - 0.3 - 0.1) + x * 0.5;
+  YawBox box{Vec3(at.x(), at.y(), 0.5), Vec3(1, 0.2, 0.5), yaw};
+  NearestWall w = nearest_wall(box, room);
+  EXPECT_EQ(w.axis, 1);
+  EXPECT_NEAR((w.normal - y).norm(), 0, 1e-12);
+  EXPECT_NEAR(w.offset_m, y.dot(Vec2(1, 2)) + 3.0, 1e-12);
+  EXPECT_NEAR(w.gap_m(), 0.3, 1e-12);
+  box.yaw += M_PI / 2;  // now 1 m along the wall's normal: reaches 0.4 m nearer the wall
+  w = nearest_wall(box, room);
+  EXPECT_EQ(w.axis, 1);  // the +x wall is 2 - 0.5 - 0.1 = 1.4 m away
+  EXPECT_NEAR(w.gap_m(), 0.1, 1e-12);
+  EXPECT_NEAR(w.reach_m - w.offset_m, 0.1, 1e-12);  // through the wall by 0.1 m
+}
+
 TEST(Box, VolumeOutsideAndOverlapRatio) {
   const YawBox room{Vec3(0, 0, 1.5), Vec3(4, 5, 3), 0.4};
   const YawBox inside_box{Vec3(0, 0, 0.5), Vec3(1, 1, 1), 0.4};

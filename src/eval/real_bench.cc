@@ -119,18 +119,7 @@ Total3dCheck check_total3d(const fs::path& dir, const RealBenchOptions& options)
       double gap = 0;
       if (rel.parent == "wall") {
         // Distance of the box's farthest reach to the nearest wall plane.
-        const ConvexPolygon fp = obj.box3d->footprint();
-        double best = INFINITY;
-        const double cy = std::cos(room.yaw), sy = std::sin(room.yaw);
-        for (int axis = 0; axis < 2; ++axis)
-          for (double sign : {-1.0, 1.0}) {
-            const Vec2 n = axis == 0 ? Vec2(cy, sy) * sign : Vec2(-sy, cy) * sign;
-            const double wall = n.dot(room.center.head<2>()) + 0.5 * room.size[axis];
-            double reach = -INFINITY;
-            for (int k = 0; k < fp.n; ++k) reach = std::max(reach, n.dot(fp.v[k]));
-            best = std::min(best, std::abs(wall - reach));
-          }
-        gap = best;
+        gap = nearest_wall(*obj.box3d, room).gap_m();
       } else {
         double under = room.bottom_z();
         if (rel.parent != "floor") under = s.objects[s.find_object(rel.parent)].box3d->top_z();

@@ -244,6 +244,25 @@ double volume_outside(const YawBox& box, const YawBox& container) {
   return volume_outside_plain(box, container);
 }
 
+NearestWall nearest_wall(const YawBox& box, const YawBox& room) {
+  const ConvexPolygon fp = box.footprint();
+  const double cy = std::cos(room.yaw), sy = std::sin(room.yaw);
+  NearestWall best;
+  double best_gap = INFINITY;
+  for (int axis = 0; axis < 2; ++axis)
+    for (double sign : {-1.0, 1.0}) {
+      const Vec2 n = axis == 0 ? Vec2(cy, sy) * sign : Vec2(-sy, cy) * sign;
+      const double wall = n.dot(room.center.head<2>()) + 0.5 * room.size[axis];
+      double reach = -INFINITY;
+      for (int k = 0; k < fp.n; ++k) reach = std::max(reach, n.dot(fp.v[k]));
+      if (std::abs(wall - reach) < best_gap) {
+        best_gap = std::abs(wall - reach);
+        best = {n, wall, reach, axis};
+      }
+    }
+  return best;
+}
+
 double volume_outside_plain(const YawBox& box, const YawBox& container) {
   const LocalRect r = in_frame_of(box, container);
   const double hx = 0.5 * std::abs(container.size.x()), hy = 0.5 * std::abs(container.size.y());

@@ -41,6 +41,18 @@ double intersection_volume(const YawBox& a, const YawBox& b);
 // Volume (m^3) of `box` lying outside `container` (e.g. an object outside the room).
 double volume_outside(const YawBox& box, const YawBox& container);
 
+// The wall of `room` (its four vertical sides) nearest to the far side of `box`: the
+// wall's outward normal (world xy), its offset along that normal and the box's farthest
+// reach along it (m; reach == offset when the box touches the wall from inside), and the
+// room axis (0: the room's x, 1: its y) the wall is across.
+struct NearestWall {
+  Vec2 normal = Vec2::UnitX();
+  double offset_m = 0.0, reach_m = 0.0;
+  int axis = 0;
+  double gap_m() const { return std::abs(offset_m - reach_m); }
+};
+NearestWall nearest_wall(const YawBox& box, const YawBox& room);
+
 // area(child ∩ parent) / area(child) in the xy-plane, in [0, 1]; 0 for a flat child.
 double xy_overlap_ratio(const YawBox& child, const YawBox& parent);
 

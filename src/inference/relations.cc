@@ -85,32 +85,6 @@ bool supports_chain_reaches(const Problem& problem, int from, int target) {
   return false;
 }
 
-// The wall of `room` nearest to the far side of `box`: its outward normal n (world xy),
-// the wall's offset along n and the box's farthest reach along n (m).
-struct NearestWall {
-  Vec2 n = Vec2::UnitX();
-  double wall = 0.0, reach = 0.0;
-  int axis = 0;  // of the room box
-};
-NearestWall nearest_wall(const YawBox& box, const YawBox& room) {
-  const ConvexPolygon fp = box.footprint();
-  const double cy = std::cos(room.yaw), sy = std::sin(room.yaw);
-  NearestWall best;
-  double best_gap = INFINITY;
-  for (int axis = 0; axis < 2; ++axis)
-    for (double sign : {-1.0, 1.0}) {
-      const Vec2 n = axis == 0 ? Vec2(cy, sy) * sign : Vec2(-sy, cy) * sign;
-      const double wall = n.dot(room.center.head<2>()) + 0.5 * room.size[axis];
-      double reach = -INFINITY;
-      for (int k = 0; k < fp.n; ++k) reach = std::max(reach, n.dot(fp.v[k]));
-      if (std::abs(wall - reach) < best_gap) {
-        best_gap = std::abs(wall - reach);
-        best = {n, wall, reach, axis};
-      }
-    }
-  return best;
-}
-
 }  // namespace
 
 double slide_factor_to(const YawBox& box, double z) {
@@ -343,12 +317,12 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
           const double thin = std::min(b.size.x(), b.size.y()), wide = std::max(b.size.x(), b.size.y());
           if (thin < 0.15 && thin < wide / 3) {
             const NearestWall w0 = nearest_wall(b, state->layout);
-            const double normal = std::atan2(w0.n.y(), w0.n.x());
+            const double normal = std::atan2(w0.normal.y(), w0.normal.x());
             const double flat = b.size.y() <= b.size.x() ? normal - 0.5 * M_PI : normal;
             b.yaw = flat + M_PI * std::round((b.yaw - flat) / M_PI);
           }
           const NearestWall w = nearest_wall(b, state->layout);
-          b.center.head<2>() += (w.wall - w.reach) * w.n;
+          b.center.head<2>() += (w.offset_m - w.reach_m) * w.normal;
         } else {
           b.center.z() += top - b.bottom_z();
         }
@@ -368,7 +342,7 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
       } else {
         // The camera is at the origin, so a slide by k scales the reach by k.
         const NearestWall w = nearest_wall(box, state->layout);
-        if (w.reach > 1e-6 && w.wall > 0) k_end = w.wall / w.reach;
+        if (w.reach_m > 1e-6 && w.offset_m > 0) k_end = w.offset_m / w.reach_m;
       }
       k_end = std::clamp(k_end, 1.0 / options.max_slide_factor, options.max_slide_factor);
       const double child_now = model.local(StateView(*state), e->child);
@@ -386,8 +360,8 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
         // Or the wall meets the object (the opposite wall kept).
         const NearestWall w = nearest_wall(box, state->layout);
         YawBox room = state->layout;
-        room.size[w.axis] += w.reach - w.wall;
-        room.center.head<2>() += 0.5 * (w.reach - w.wall) * w.n;
+        room.size[w.axis] += w.reach_m - w.offset_m;
+        room.center.head<2>() += 0.5 * (w.reach_m - w.offset_m) * w.normal;
         if (room.size[w.axis] > 0.5) {
           candidate.box = room;
           const double cost = model.local(StateView(*state, *problem, kLayoutNode, candidate), kLayoutNode) -
