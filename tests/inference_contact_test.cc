@@ -1,4 +1,4 @@
-// The final contact step (inference/relations.h, rest_on_supports): after it every object
+// The final contact step (inference/contact.h, rest_on_supports): after it every object
 // with a floor or object parent touches it, an unsupported object falls onto the box below
 // it, and an object in a person's hands stays where it is.
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 
 #include "energy/model.h"
 #include "inference/convert.h"
+#include "inference/contact.h"
 #include "inference/infer.h"
-#include "inference/relations.h"
 #include "synth/builder.h"
 
 namespace holistic {

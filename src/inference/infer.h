@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "energy/model.h"
+#include "inference/contact.h"
 #include "inference/options.h"
-#include "inference/relations.h"
 #include "inference/sampler.h"
 #include "scene/scene.h"
 

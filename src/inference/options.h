@@ -102,7 +102,7 @@ struct InferOptions {
   // Share of the global moves that turn pitch or roll with the whole scene (0: none; see
   // docs/inference.md for why it is off by default).
   double tilt_move_fraction = 0.0;
-  // After the last phase, put every object exactly on its support (relations.h,
+  // After the last phase, put every object exactly on its support (contact.h,
   // rest_on_supports); off with use_physics.
   bool rest_on_supports = true;
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)

@@ -30,6 +30,10 @@ namespace holistic {
 double slide_factor_to(const YawBox& box, double z);
 // `box` with centre and size multiplied by `factor`.
 YawBox slid(const YawBox& box, double factor);
+// A slide by `factor` is within options.max_slide_factor (either way).
+bool slide_in_reach(double factor, const InferOptions& options);
+// Per object: in someone's hands (a read, call or hold interaction), resting on nothing.
+std::vector<bool> held_objects(const Problem& problem);
 
 // Re-chooses problem->support for every object and human. Each candidate parent is
 // scored both where the child is and where a slide within options.max_slide_factor
@@ -43,23 +47,6 @@ bool choose_support(const SceneState& state, const InferOptions& options,
 // Returns the number of objects moved.
 int settle_on_supports(const Problem& problem, const InferOptions& options, EnergyModel& model,
                        SceneState* state);
-
-// The end of inference: contact made exact. The chain leaves an object's bottom near its
-// parent's top, not on it (the support energy is soft, and the 2D term may pull it off by
-// decimetres, e.g. for a box cut by the image border). Parents first, each object on a
-// floor or object parent is put on it by the cheaper (under `model`) of a vertical move
-// and a slide about the camera within options.max_slide_factor (which keeps its
-// projection); each on a wall is moved along the nearest wall's normal until its far
-// side touches it. An object with no support edge and in nobody's hands first gets one:
-// the highest box below it whose footprint overlaps its own, or the floor, and falls
-// onto it (problem->support grows; the model is rebound). Gaps within 5 mm are kept.
-struct ContactReport {
-  int moved = 0;           // objects moved onto their parents
-  int supports_added = 0;  // objects that had none and now rest on the box below
-  double max_shift_m = 0;  // largest distance a box's centre moved
-};
-ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, Problem* problem,
-                               SceneState* state);
 
 // Phase 2: replaces the automatically matched edges of problem->hoi (those from index
 // `fixed_edges` on; the first `fixed_edges` came with the input and are kept).
