@@ -1,11 +1,11 @@
 // plan_batch: arguments to inputs, and the names their results are written under.
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "batch/batch.h"
+#include "init/adapters.h"
 #include "scene/io.h"
 
 namespace holistic {
@@ -24,12 +24,6 @@ struct Candidate {
 bool is_list_file(const fs::path& p) {
   const std::string ext = p.extension().string();
   return ext == ".txt" || ext == ".lst";
-}
-
-bool is_photo(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
 }
 
 std::string trim(const std::string& s) {
@@ -57,7 +51,8 @@ class Expander {
       // documents are, photos beside them are their images, not inputs.
       if (docs.empty())
         for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
-          if (is_photo(e.path()) && e.is_regular_file(ec)) docs.push_back(e.path().string());
+          if (e.is_regular_file(ec) && detect_input_kind(e.path().string()) == InputKind::kImage)
+            docs.push_back(e.path().string());
       if (docs.empty())
         return problem(arg, "no *.json, no photo (*.jpg, *.jpeg, *.png) directly inside, and no detections.json "
                             "(not a Total3D folder)");
