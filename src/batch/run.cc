@@ -62,7 +62,9 @@ void prepare_batch_dir(const BatchOptions& options, const std::vector<BatchInput
 }
 
 void write_batch_summary(const BatchReport& report, const BatchOptions& options) {
-  write_text_atomic((fs::path(options.out_dir) / "summary.json").string(), report.to_json(options).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  // Replacement, not an exception, for bytes that are not UTF-8 in a failure's message.
+  const std::string text = report.to_json(options).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  write_text_atomic((fs::path(options.out_dir) / "summary.json").string(), text + "\n");
 }
 
 namespace {
