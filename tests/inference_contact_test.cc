@@ -1,11 +1,14 @@
 // The final contact step (inference/contact.h, rest_on_supports): after it every object
-// with a floor or object parent touches it, an unsupported object falls onto the box below
-// it, and an object in a person's hands stays where it is.
+// with a floor or object parent touches it unless that takes a box out of its image, an
+// unsupported object falls onto the box below it, and an object in a person's hands stays
+// where it is.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "energy/model.h"
+#include "energy/object_2d.h"
 #include "inference/convert.h"
 #include "inference/contact.h"
 #include "inference/infer.h"
@@ -97,6 +100,70 @@ TEST(Contact, AHeldObjectStaysInTheHands) {
   EXPECT_EQ(r.supports_added, 0);
   EXPECT_EQ(edge_of(o.c.problem, o.laptop), nullptr);
   EXPECT_EQ(o.c.state.objects[o.laptop].center, before.center);
+}
+
+// A parent whose top the box could reach only by a move that leaves an image (a desk
+// the chain put 0.4 m too low, as its own 2D box shows it, under a laptop the image
+// places well): nothing moves, where forcing contact (an unbounded image cost) stretches
+// the desk up out of its 2D box.
+TEST(Contact, ContactThatLeavesTheImageIsNotForced) {
+  // The worse 2D IoU of the laptop and the desk with their detections, and the gap.
+  auto run = [](double max_image_cost, double* worst_iou, double* gap) {
+    Office o = office();
+    YawBox& desk = o.c.state.objects[o.desk];
+    desk.size.z() -= 0.4;
+    desk.center.z() -= 0.2;
+    Rect2 desk_seen;
+    ASSERT_TRUE(projected_rect(desk, o.c.state.camera.camera, &desk_seen));
+    o.c.problem.objects[o.desk].bbox2d = desk_seen;
+    InferOptions options;
+    options.contact_max_image_cost = max_image_cost;
+    EnergyModel model(options.weights);
+    model.bind(o.c.problem, o.c.state);
+    rest_on_supports(options, model, &o.c.problem, &o.c.state);
+    *worst_iou = 1.0;
+    for (int i : {o.laptop, o.desk})
+      *worst_iou = std::min(*worst_iou, projected_iou(o.c.state.objects[i], o.c.state.camera.camera,
+                                                      *o.c.problem.objects[i].bbox2d));
+    *gap = o.c.state.objects[o.laptop].bottom_z() - o.c.state.objects[o.desk].top_z();
+  };
+  double iou_capped = NAN, gap_capped = NAN, iou_forced = NAN, gap_forced = NAN;
+  run(InferOptions{}.contact_max_image_cost, &iou_capped, &gap_capped);
+  run(1e9, &iou_forced, &gap_forced);
+  EXPECT_GT(iou_capped, 0.95);
+  EXPECT_NEAR(gap_capped, 0.4, 0.01);
+  EXPECT_LT(iou_forced, iou_capped - 0.2);
+  EXPECT_LT(std::abs(gap_forced), 0.005);
+}
+
+// A box beside its parent, which the cheapest way onto the parent's top would carry out of
+// its image by more than the cap (a laptop the image puts beside the desk, near the
+// floor), rests on the floor by a slide instead: its image kept, its edge the floor's.
+TEST(Contact, ABoxItsParentRefusesRestsOnTheFloorWhenASlideReachesIt) {
+  Office o = office();
+  YawBox& laptop = o.c.state.objects[o.laptop];
+  const YawBox& desk = o.c.state.objects[o.desk];
+  // Beside the desk, 5 cm above the floor, seen there.
+  laptop.center.x() = desk.center.x() + desk.footprint_radius() + laptop.footprint_radius() + 0.3;
+  laptop.center.z() = o.c.state.layout.bottom_z() + 0.05 + 0.5 * laptop.size.z();
+  Rect2 seen;
+  ASSERT_TRUE(projected_rect(laptop, o.c.state.camera.camera, &seen));
+  o.c.problem.objects[o.laptop].bbox2d = seen;
+  // The desk's top is in reach at a GIoU about 0.14 lower (0.56 nats): a cap below that
+  // refuses it, where the default 1 nat would take it.
+  InferOptions options;
+  options.contact_max_image_cost = 0.2;
+  EnergyModel model(options.weights);
+  model.bind(o.c.problem, o.c.state);
+  rest_on_supports(options, model, &o.c.problem, &o.c.state);
+  const SupportEdge* e = edge_of(o.c.problem, o.laptop);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->parent, ParentKind::kFloor);
+  EXPECT_NEAR(o.c.state.objects[o.laptop].bottom_z(), o.c.state.layout.bottom_z(), 0.005);
+  EXPECT_GT(projected_iou(o.c.state.objects[o.laptop], o.c.state.camera.camera, seen), 0.9);
+  EnergyModel fresh(options.weights);
+  fresh.bind(o.c.problem, o.c.state);
+  EXPECT_NEAR(model.total(StateView(o.c.state)), fresh.total(StateView(o.c.state)), 1e-9);
 }
 
 // Whole inference: with the step (the default) every object of a perturbed random scene

@@ -255,17 +255,17 @@ TEST(SceneInit, RunImprovesOnInitFromNoisyDetections) {
   EXPECT_LT(run_sums.pose2d_px.value(), init_sums.pose2d_px.value());
   EXPECT_LT(run_sums.pose3d_m.value(), init_sums.pose3d_m.value());
   // Init fits each box to its detection alone; the chain keeps that fit while it adds
-  // support, collision and interactions (0.870 -> 0.872 without the contact step). Exact
-  // contact then costs 3 points (0.840): where the chain left a book a few centimetres
-  // over its table, resting it moves its projection, and a picture or window the 2D term
-  // had turned to make up for a room a little off is turned back flat on its wall
-  // (1 point of the 3). Measured 2026-12-18.
+  // support, collision and interactions (0.875 -> 0.872 without the contact step). Exact
+  // contact cost 3 points (0.840) while it forced every box onto its parent: a phone the
+  // chain left in front of its cabinet dropped out of its own 2D box. With the image cost
+  // capped (InferOptions::contact_max_image_cost) it costs 0.003 (0.869). Measured
+  // 2026-12-18.
   const double loose_2d = loose_sums.detected().iou2d.value();
   std::printf("  chain  %6.3f  %6.3f  %6.3f  (run without the contact step)\n", loose_2d,
               loose_sums.detected().iou3d.value(), loose_sums.detected().depth_m.value());
   EXPECT_GT(loose_2d, init_2d - 0.005);
-  EXPECT_GT(run_2d, loose_2d - 0.04);
-  EXPECT_GE(run_3d, loose_sums.detected().iou3d.value());  // 0.192 -> 0.194
+  EXPECT_GT(run_2d, loose_2d - 0.01);
+  EXPECT_GE(run_3d, loose_sums.detected().iou3d.value());  // 0.192 -> 0.193
 }
 
 TEST(SceneInit, DeterministicAndKeepsWhatTheInputHas) {

@@ -28,6 +28,16 @@ bool supports_chain_reaches(const Problem& problem, int from, int target) {
   return false;
 }
 
+// What the move of `node` to `value` adds to the (weighted) 2D likelihood of the image:
+// 0 when that term is off.
+double image_cost(const EnergyModel& model, const SceneState& state, const Problem& problem, NodeId node,
+                  const NodeValue& value) {
+  if (!model.enabled(kObjects2d) || model.weights().objects_2d == 0.0) return 0.0;
+  const EnergyTerm& t = model.term(kObjects2d);
+  return model.weights().objects_2d *
+         (t.local(StateView(state, problem, node, value), node) - t.local(StateView(state), node));
+}
+
 }  // namespace
 
 ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, Problem* problem,
@@ -101,6 +111,45 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
   for (int i = 0; i < no; ++i) start[i] = state->objects[i].center;
   std::vector<bool> moved(no, false);
   NodeValue candidate;
+  // Object i's support edge turned to the floor, and the box slid (by the cheapest of the
+  // slides within reach) and moved onto it, when that keeps its image within the cap;
+  // otherwise nothing changes.
+  auto rest_on_floor_instead = [&](int i) {
+    SupportEdge* edge = nullptr;
+    for (SupportEdge& e : problem->support)
+      if (e.child == problem->object_node(i)) edge = &e;
+    const YawBox box = state->objects[i];
+    const double floor_z = state->layout.bottom_z();
+    const double k_end = slide_factor_to(box, floor_z);
+    if (!edge || !slide_in_reach(k_end, options)) return false;
+    const SupportEdge old = *edge;
+    edge->parent = ParentKind::kFloor;
+    edge->parent_object = -1;
+    model.bind(*problem, *state);
+    const NodeId node = problem->object_node(i);
+    const double now = model.local(StateView(*state), node);
+    double best_cost = INFINITY;
+    YawBox best = box;
+    for (int step = 0; step <= kSlideSteps; ++step) {
+      YawBox b = slid(box, std::pow(k_end, static_cast<double>(step) / kSlideSteps));
+      b.center.z() += floor_z - b.bottom_z();
+      candidate.box = b;
+      const double cost = model.local(StateView(*state, *problem, node, candidate), node) - now;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = b;
+      }
+    }
+    candidate.box = best;
+    if (best_cost < INFINITY && image_cost(model, *state, *problem, node, candidate) <= options.contact_max_image_cost) {
+      state->objects[i] = best;
+      model.commit(*state, node);
+      return true;
+    }
+    *edge = old;
+    model.bind(*problem, *state);
+    return false;
+  };
   for (int pass = 0; pass < kPasses; ++pass) {
     for (const auto& [depth, e] : edges) {
       const int i = problem->object_index(e->child);
@@ -186,7 +235,8 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
           candidate.box = stretched;
           const double cost = model.local(StateView(*state, *problem, parent, candidate), parent) -
                               model.local(StateView(*state), parent);
-          if (cost < best_cost) {
+          if (cost < best_cost &&
+              image_cost(model, *state, *problem, parent, candidate) <= options.contact_max_image_cost) {
             state->objects[j] = stretched;
             model.commit(*state, parent);
             moved[j] = true;
@@ -220,6 +270,15 @@ ContactReport rest_on_supports(const InferOptions& options, EnergyModel& model, 
             step_log *= 0.5;
           }
         }
+      }
+      // Contact whose cheapest way takes the box out of its own image is not forced; a
+      // box refused by an object may rest on the floor instead (a bottle the detector
+      // saw beside a bed, its table unseen), when a slide within reach puts it there at
+      // no more cost to its image.
+      candidate.box = best;
+      if (!(image_cost(model, *state, *problem, e->child, candidate) <= options.contact_max_image_cost)) {
+        if (pass + 1 == kPasses && e->parent == ParentKind::kObject && rest_on_floor_instead(i)) moved[i] = true;
+        continue;
       }
       state->objects[i] = best;
       model.commit(*state, e->child);

@@ -22,6 +22,12 @@ namespace holistic {
 //    cheaper: the parent's height stretched up to the child, or the wall moved to it;
 //  - then a pattern search over the box's footprint position and sizes re-fits it with
 //    contact kept.
+// A move that raises a box's 2D likelihood by more than options.contact_max_image_cost
+// (the child's, or the parent's when stretched) is not made: when the cheapest way onto
+// the support takes the box out of its own 2D box, it stays where the chain left it (a
+// parent the chain placed wrong is not reached at the image's expense). In the last pass
+// such a box refused by an object rests on the floor instead when a slide within reach
+// puts it there within the same cap (its support edge then names the floor).
 // Gaps within 5 mm are kept. problem->support may grow (the model is then rebound);
 // `model` is told of every move, so it stays bound to *state.
 struct ContactReport {

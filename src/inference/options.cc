@@ -49,6 +49,7 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("camera_move_probability", o.camera_move_probability);
   fn("support_lambda", o.support_lambda);
   fn("max_slide_factor", o.max_slide_factor);
+  fn("contact_max_image_cost", o.contact_max_image_cost);
   fn("support_none_score", o.support_none_score);
   fn("support_prior_lift", o.support_prior_lift);
   fn("hoi_action_threshold", o.hoi_action_threshold);

@@ -105,6 +105,12 @@ struct InferOptions {
   // After the last phase, put every object exactly on its support (contact.h,
   // rest_on_supports); off with use_physics.
   bool rest_on_supports = true;
+  // Largest rise of the 2D likelihood (weighted nats of objects_2d) that the contact step
+  // accepts to rest a box; above it the box stays where the chain left it. A parent that
+  // the evidence puts elsewhere (a phone seen in front of the cabinet it lies on, whose
+  // depth the chain got short) is not reached by dropping the phone out of its own 2D
+  // box: at weight 4, 1 nat is a GIoU 0.25 lower.
+  double contact_max_image_cost = 1.0;
   bool objects_2d_hull = false;  // true: the paper's hull IoU (biased, see object_2d.h)
   bool record_trace = false;
 
