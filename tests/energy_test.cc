@@ -162,6 +162,27 @@ TEST(CollisionTerm, NeighbourSearchesFindEveryOverlappingPair) {
       }
     }
     EXPECT_GT(overlapping, 40) << objects;
+    // Small steps, as the sampler takes (a few centimetres, every one committed): the
+    // grid-mode rooms answer these from their neighbour lists, which must follow the
+    // drift. Against every pair again.
+    for (int m = 0; m < 3000; ++m) {
+      const NodeId node = kFirstObjectNode + rng.index(n);
+      const int e = P.is_object_node(node) ? P.object_index(node) : P.num_objects() + P.human_index(node);
+      if (P.is_object_node(node)) {
+        value.box = S.objects[P.object_index(node)];
+        value.box.center.head<2>() += 0.05 * Vec2(rng.normal(), rng.normal());
+        value.box.size *= std::exp(0.03 * rng.normal());
+      } else {
+        value.human = S.humans[P.human_index(node)];
+        value.human.pose.pelvis_in_world.head<2>() += 0.05 * Vec2(rng.normal(), rng.normal());
+        value.human.update();
+      }
+      const StateView after(S, P, node, value);
+      ASSERT_NEAR(term.local(after, node), all_pairs_local(after, e), 1e-9) << objects << " small step " << m;
+      testing::store_value(P, node, value, &S);
+      term.commit(S, node);
+      ASSERT_NEAR(term.local(StateView(S), node), all_pairs_local(StateView(S), e), 1e-9) << objects << " " << m;
+    }
   }
 }
 

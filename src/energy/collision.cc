@@ -13,6 +13,10 @@ constexpr int kMaxCellsPerSide = 64;
 constexpr double kMinCellM = 0.5;
 // Up to this many entities a neighbour query scans every stored bound instead of the grid.
 constexpr int kScanMaxEntities = 24;
+// How far an entity's bounds may drift (m) before its neighbour list is rebuilt: a few
+// proposal steps, so that most proposals are answered by the list, while the list holds
+// few entities beyond those that overlap.
+constexpr double kListMarginM = 0.2;
 
 // Two doubles (GCC/Clang vector extensions: lane-wise IEEE compares, SSE2 on x86-64).
 typedef double Pair __attribute__((vector_size(16)));
@@ -21,6 +25,21 @@ inline Pair load_pair(const double* p) {
   Pair v;
   std::memcpy(&v, p, sizeof v);
   return v;
+}
+
+// Bounds as CollisionTerm keeps them (x0, y0, x1, y1). Written as "not outside", so a
+// NaN bound meets nothing and lies within nothing.
+template <typename B>
+inline bool meets(const B& o, const B& b) {
+  return o.x0 <= b.x1 && b.x0 <= o.x1 && o.y0 <= b.y1 && b.y0 <= o.y1;
+}
+template <typename B>
+inline bool within(const B& b, const B& g) {
+  return b.x0 >= g.x0 && b.y0 >= g.y0 && b.x1 <= g.x1 && b.y1 <= g.y1;
+}
+template <typename B>
+inline B grown(const B& b) {
+  return B{b.x0 - kListMarginM, b.y0 - kListMarginM, b.x1 + kListMarginM, b.y1 + kListMarginM};
 }
 
 double parts_overlap(const HumanGeometry& h, const YawBox& box) {
@@ -87,7 +106,18 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
   sweep_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
   sweep_order_.assign(num_entities_, 0);
   query_ = 0;
-  for (int e = 0; e < num_entities_; ++e) insert(e, entity_bounds(view, e));
+  grown_.assign(num_entities_, Bounds{0, 0, 0, 0});
+  lists_.assign(num_entities_, {});
+  for (auto& l : lists_) l.reserve(num_entities_);
+  for (int e = 0; e < num_entities_; ++e) {
+    stored_bounds_[e] = entity_bounds(view, e);
+    grown_[e] = grown(stored_bounds_[e]);
+    insert(e);
+  }
+  for (int e = 0; e < num_entities_; ++e) {
+    const int n = grid_query(grown_[e], e, false);
+    lists_[e].assign(neighbours_.begin(), neighbours_.begin() + n);
+  }
 }
 
 CollisionTerm::Bounds CollisionTerm::entity_bounds(const StateView& view, int e) const {
@@ -144,17 +174,16 @@ int CollisionTerm::scan_neighbours(const Bounds& b, int e) const {
   return n;
 }
 
-void CollisionTerm::insert(int e, const Bounds& b) {
+void CollisionTerm::insert(int e) {
   int i0, j0, i1, j1;
-  cell_range(b, &i0, &j0, &i1, &j1);
+  cell_range(grown_[e], &i0, &j0, &i1, &j1);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) cells_[static_cast<size_t>(j) * nx_ + i].push_back(e);
-  stored_bounds_[e] = b;
 }
 
 void CollisionTerm::remove(int e) {
   int i0, j0, i1, j1;
-  cell_range(stored_bounds_[e], &i0, &j0, &i1, &j1);
+  cell_range(grown_[e], &i0, &j0, &i1, &j1);
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
       auto& c = cells_[static_cast<size_t>(j) * nx_ + i];
@@ -240,6 +269,22 @@ bool CollisionTerm::reads(NodeId node) const {
 
 int CollisionTerm::find_neighbours(const Bounds& b, int e) const {
   if (scan_) return scan_neighbours(b, e);
+  // Within the entity's grown bounds every entity that can meet `b` is on its list
+  // (their stored bounds lie within their grown bounds, and grown bounds that meet are
+  // listed both ways); the list is ascending already.
+  if (e >= 0 && within(b, grown_[e])) {
+    int* out = neighbours_.data();
+    int n = 0;
+    for (const int other : lists_[e]) {
+      out[n] = other;
+      n += meets(stored_bounds_[other], b);
+    }
+    return n;
+  }
+  return grid_query(b, e, true);
+}
+
+int CollisionTerm::grid_query(const Bounds& b, int e, bool stored_too) const {
   if (++query_ == 0) {  // wrapped: reset the stamps so none matches by accident
     std::fill(stamp_.begin(), stamp_.end(), 0);
     query_ = 1;
@@ -254,8 +299,7 @@ int CollisionTerm::find_neighbours(const Bounds& b, int e) const {
       for (int other : cells_[static_cast<size_t>(j) * nx_ + i]) {
         // Cell-mates whose bounds miss the query's are dropped before the de-duplication
         // (most of them, with cells as wide as an entity).
-        const Bounds& o = stored_bounds_[other];
-        if (!(o.x0 <= b.x1 && b.x0 <= o.x1 && o.y0 <= b.y1 && b.y0 <= o.y1)) continue;
+        if (!meets(stored_too ? stored_bounds_[other] : grown_[other], b)) continue;
         if (stamp_[other] == query_) continue;
         stamp_[other] = query_;
         out[n++] = other;
@@ -271,6 +315,34 @@ int CollisionTerm::find_neighbours(const Bounds& b, int e) const {
     out[m] = v;
   }
   return n;
+}
+
+void CollisionTerm::regrow(int e, const Bounds& b) {
+  remove(e);
+  grown_[e] = grown(b);
+  insert(e);
+  const int n = grid_query(grown_[e], e, false);
+  // Walk the old list and the new (both ascending): e leaves the lists of those it no
+  // longer meets and joins those of the new ones.
+  const std::vector<int>& old = lists_[e];
+  size_t k = 0;
+  int m = 0;
+  while (k < old.size() || m < n) {
+    const int a = k < old.size() ? old[k] : num_entities_;
+    const int c = m < n ? neighbours_[m] : num_entities_;
+    if (a == c) {
+      ++k, ++m;
+    } else if (a < c) {
+      std::vector<int>& l = lists_[a];
+      l.erase(std::lower_bound(l.begin(), l.end(), e));
+      ++k;
+    } else {
+      std::vector<int>& l = lists_[c];
+      l.insert(std::lower_bound(l.begin(), l.end(), e), e);
+      ++m;
+    }
+  }
+  lists_[e].assign(neighbours_.begin(), neighbours_.begin() + n);
 }
 
 double CollisionTerm::local(const StateView& view, NodeId node) const {
@@ -321,8 +393,9 @@ void CollisionTerm::commit(const SceneState& state, NodeId node) {
     store_bounds(e, entity_bounds(StateView(state), e));
     return;
   }
-  remove(e);
-  insert(e, entity_bounds(StateView(state), e));
+  const Bounds b = entity_bounds(StateView(state), e);
+  stored_bounds_[e] = b;
+  if (!within(b, grown_[e])) regrow(e, b);
 }
 
 }  // namespace holistic

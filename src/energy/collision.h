@@ -6,10 +6,14 @@
 // object counts Problem::human_collision_fraction of its volume (the boxes are a rough
 // envelope of a body that leans over tables and reaches into shelves).
 //
-// local() finds the overlapping neighbours of the moved node through a uniform grid on
-// the floor plane (cells about as wide as the mean entity), so its cost depends on the
-// crowd around the node, not on the number of objects in the room; rooms of a few
-// entities scan the stored bounds instead. Either way it sums the pairs in ascending
+// local() finds the overlapping neighbours of the moved node from a list kept per entity
+// (the Verlet lists of molecular dynamics): each entity has its bounds grown by a margin,
+// and its list holds every entity whose grown bounds meet its own. A query whose bounds
+// lie within the entity's grown bounds (a proposal's small step) only tests that list; a
+// larger one, and the lists' upkeep when an entity's bounds leave its grown bounds, use a
+// uniform grid of the grown bounds on the floor plane (cells about as wide as the mean
+// entity). Either way the cost depends on the crowd around the node, not on the number
+// of objects in the room; rooms of a few entities scan the stored bounds instead. Either way it sums the pairs in ascending
 // order of the neighbour, so a value does not depend on the order in which entities
 // entered the grid's cells. value() finds overlapping pairs by sorting the bounds along
 // x (a sweep), not by testing all of them.
@@ -45,8 +49,15 @@ class CollisionTerm final : public EnergyTerm {
   struct Bounds { double x0, y0, x1, y1; };
   Bounds entity_bounds(const StateView& view, int entity) const;
   void cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* j1) const;
-  void insert(int entity, const Bounds& b);
+  // The grid of grown bounds: `entity` in (out of) the cells its grown bounds span.
+  void insert(int entity);
   void remove(int entity);
+  // New grown bounds around `b` for `entity`, its list rebuilt from the grid, and the
+  // other lists told (each list stays the set of entities whose grown bounds meet).
+  void regrow(int entity, const Bounds& b);
+  // Into neighbours_, ascending: the entities other than `entity` whose grown bounds (the
+  // grid's) meet `b`, and, when `stored_too`, whose stored bounds meet it as well.
+  int grid_query(const Bounds& b, int entity, bool stored_too) const;
   int entity_of(NodeId node) const;
   void store_bounds(int entity, const Bounds& b);
   // Writes into neighbours_, in ascending order, the entities other than `entity` whose
@@ -62,7 +73,9 @@ class CollisionTerm final : public EnergyTerm {
   double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0, inv_cell_m_ = 1.0;
   int nx_ = 1, ny_ = 1;
   std::vector<std::vector<int>> cells_;      // entity ids per cell, capacity reserved
-  std::vector<Bounds> stored_bounds_;        // bounds each entity was inserted with
+  std::vector<Bounds> stored_bounds_;        // bounds each entity was last told of
+  std::vector<Bounds> grown_;                // stored bounds grown by the margin, when regrown
+  std::vector<std::vector<int>> lists_;      // per entity, ascending; capacity reserved
   // Scan mode: the stored bounds as columns, padded to an even count with NaN (which
   // meets nothing), for the scan two entities at a time.
   std::vector<double> scan_x0_, scan_y0_, scan_x1_, scan_y1_;
