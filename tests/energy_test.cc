@@ -357,6 +357,40 @@ TEST(Human2dTerm, HandComputedPixelError) {
   EXPECT_NEAR(Human2dTerm::pixel_error(joints, cam, kp, 800), (800 + 5.0) / 1.5, 1e-12);
 }
 
+TEST(Human2dTerm, PairedKernelIsBitForBitTheScalarOne) {
+  // Random cameras and people, some joints behind the camera or missing, some of them
+  // NaN: the paired kernel must give exactly the per-joint result.
+  Rng rng(17);
+  int behind = 0, missing = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Camera cam;
+    const double f = rng.uniform(300, 1500);
+    cam.K << f, rng.uniform(-2, 2), rng.uniform(200, 700), 0, f * rng.uniform(0.95, 1.05),
+        rng.uniform(150, 500), 0, 0, 1;
+    cam.cam_from_world = cam_from_world_from_pitch_roll(rng.uniform(-0.5, 0.3), rng.uniform(-0.2, 0.2));
+    Joints3 joints = zero_joints();
+    Keypoints2 kp;
+    for (int j = 0; j < kNumJoints; ++j) {
+      joints[j] = Vec3(rng.uniform(-3, 3), rng.uniform(-0.5, 8), rng.uniform(-1.5, 1.0));
+      if (trial % 50 == 0 && j == 3) joints[j].x() = NAN;
+      kp.uv[j] = Vec2(rng.uniform(0, 640), rng.uniform(0, 480));
+      kp.confidence[j] = rng.uniform() < 0.15 ? 0.0 : rng.uniform(0.1, 1.0);
+      Vec2 uv;
+      behind += !cam.project(joints[j], &uv);
+      missing += kp.confidence[j] == 0.0;
+    }
+    const double paired = Human2dTerm::pixel_error(joints, cam, kp, 800);
+    const double plain = Human2dTerm::pixel_error_plain(joints, cam, kp, 800);
+    if (std::isnan(plain)) {
+      EXPECT_TRUE(std::isnan(paired)) << "trial " << trial;
+    } else {
+      ASSERT_EQ(paired, plain) << "trial " << trial;  // exact, not near
+    }
+  }
+  EXPECT_GT(behind, 1000);  // the cases the near test decides are exercised
+  EXPECT_GT(missing, 1000);
+}
+
 TEST(PriorTerm, TurnedBoxesAreNotPenalisedForSwappedWidthAndDepth) {
   const Vec3 mean(1.2, 0.6, 0.75), sd(0.2, 0.1, 0.1);
   EXPECT_NEAR(PriorTerm::size_energy(Vec3(0.6, 1.2, 0.75), mean, sd), 0.0, 1e-12);

@@ -194,6 +194,10 @@ TEST(Categories, Lookups) {
   EXPECT_EQ(name("sofa_chair"), "chair");
   EXPECT_EQ(name("refridgerator"), "refrigerator");
   EXPECT_EQ(name("CHAIR"), "chair");
+  EXPECT_EQ(name("  Night Stand\t"), "night_stand");  // surrounding blanks do not count
+  EXPECT_EQ(t.find("night  stand"), t.unknown_index());
+  EXPECT_EQ(t.find("chai"), t.unknown_index());
+  EXPECT_EQ(t.find(""), t.unknown_index());
   EXPECT_EQ(t.find("spaceship"), t.unknown_index());
   EXPECT_EQ(t[t.unknown_index()].name, "unknown");
   EXPECT_FALSE(t.known("spaceship"));
@@ -251,6 +255,29 @@ TEST(Categories, MalformedTableNamesThePath) {
     EXPECT_NE(std::string(e.what()).find("/categories/0/interactions/0"), std::string::npos);
   }
   EXPECT_THROW(CategoryTable::from_json_text("{"), std::runtime_error);
+}
+
+TEST(Categories, ASpellingOfTwoCategoriesIsRefused) {
+  const auto table = [](const char* second) {
+    return std::string(R"({"categories": [{"name": "unknown", "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1]},
+        {"name": "night_stand", "aliases": ["endtable"], "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1]},
+        )") + second + "]}";
+  };
+  for (const char* clash : {R"({"name": "Night Stand", "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1]})",
+                            R"({"name": "side", "aliases": [" EndTable"], "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1]})"}) {
+    try {
+      CategoryTable::from_json_text(table(clash));
+      FAIL() << clash;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/categories/2: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("already names category \"night_stand\""), std::string::npos) << e.what();
+    }
+  }
+  // A category may repeat its own spelling; a new spelling is fine.
+  const CategoryTable t = CategoryTable::from_json_text(
+      table(R"({"name": "desk", "aliases": ["Desk", "writing desk"], "size_mean_m": [1, 1, 1], "size_std_m": [1, 1, 1]})"));
+  EXPECT_EQ(t[t.find("writing-desk")].name, "desk");
+  EXPECT_EQ(t[t.find("ENDTABLE")].name, "night_stand");
 }
 
 TEST(Categories, SeatHeightFraction) {

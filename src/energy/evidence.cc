@@ -6,6 +6,10 @@
 namespace holistic {
 
 double EvidenceTerm::box_energy(const YawBox& box, const BoxEvidence& e) {
+  return box_energy(box, e, Vec3(std::log(e.box.size.x()), std::log(e.box.size.y()), std::log(e.box.size.z())));
+}
+
+double EvidenceTerm::box_energy(const YawBox& box, const BoxEvidence& e, const Vec3& log_size0) {
   auto sq = [](double x) { return x * x; };
   double centre = 0;
   for (int k = 0; k < 3; ++k) centre += sq((box.center[k] - e.box.center[k]) / e.center_std_m[k]);
@@ -13,7 +17,7 @@ double EvidenceTerm::box_energy(const YawBox& box, const BoxEvidence& e) {
   // A degenerate (zero) size scores a large finite value, as the other terms do.
   auto log_size = [](double s) { return std::log(std::max(s, 1e-6)); };
   const double lx = log_size(box.size.x()), ly = log_size(box.size.y()), lz = log_size(box.size.z());
-  const double ex = std::log(e.box.size.x()), ey = std::log(e.box.size.y()), ez = std::log(e.box.size.z());
+  const double ex = log_size0.x(), ey = log_size0.y(), ez = log_size0.z();
   const double straight = sq((lx - ex) * inv) + sq((ly - ey) * inv);
   const double turned = sq((lx - ey) * inv) + sq((ly - ex) * inv);
   return 0.5 * (centre + sq((lz - ez) * inv) + std::min(straight, turned));
@@ -23,6 +27,7 @@ void EvidenceTerm::bind(const Problem& problem, const SceneState&) {
   problem_ = &problem;
   clear_factors(problem.num_nodes());
   parts_.clear();
+  log_size0_.assign(problem.num_objects(), Vec3::Zero());
   const CameraEvidence& c = problem.camera_evidence;
   if (c.angle_std_rad > 0) {
     add_factor(kCameraNode);
@@ -36,6 +41,8 @@ void EvidenceTerm::bind(const Problem& problem, const SceneState&) {
     if (problem.objects[i].box_evidence.present()) {
       add_factor(problem.object_node(i));
       parts_.push_back({Kind::kObject, i});
+      const Vec3& s0 = problem.objects[i].box_evidence.box.size;
+      log_size0_[i] = Vec3(std::log(s0.x()), std::log(s0.y()), std::log(s0.z()));
     }
   for (int j = 0; j < problem.num_humans(); ++j)
     if (problem.humans[j].pelvis_evidence.present()) {
@@ -58,7 +65,7 @@ double EvidenceTerm::factor_value(int f, const StateView& view) const {
     case Kind::kHeight:
       return 0.5 * sq((-view.floor_z() - c.height_m) / c.height_std_m);
     case Kind::kObject:
-      return box_energy(view.object(p.index), problem_->objects[p.index].box_evidence);
+      return box_energy(view.object(p.index), problem_->objects[p.index].box_evidence, log_size0_[p.index]);
     case Kind::kHuman: {
       const PelvisEvidence& e = problem_->humans[p.index].pelvis_evidence;
       const Vec3 d = view.human(p.index).pose.pelvis_in_world - e.pelvis_in_world;

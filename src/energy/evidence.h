@@ -25,6 +25,9 @@ class EvidenceTerm final : public FactorTerm {
 
   // The objects' part for one box against its measurement.
   static double box_energy(const YawBox& box, const BoxEvidence& evidence);
+  // The same with the logs of the measured sizes given (bind computes them once: three
+  // of the six logs of a proposal's evaluation).
+  static double box_energy(const YawBox& box, const BoxEvidence& evidence, const Vec3& log_size0);
 
  protected:
   double factor_value(int f, const StateView& view) const override;
@@ -37,6 +40,7 @@ class EvidenceTerm final : public FactorTerm {
   };
   const Problem* problem_ = nullptr;
   std::vector<Part> parts_;
+  std::vector<Vec3> log_size0_;  // per object: logs of its measured box's sizes
 };
 
 }  // namespace holistic

@@ -15,6 +15,10 @@ class Human2dTerm final : public FactorTerm {
   // The mean pixel error of world joints against keypoints (0 when none is visible).
   static double pixel_error(const Joints3& joints_in_world, const Camera& camera,
                             const Keypoints2& keypoints, double behind_penalty_px);
+  // The same, one joint at a time through Camera::project (the reference the paired
+  // kernel above is tested against, bit for bit).
+  static double pixel_error_plain(const Joints3& joints_in_world, const Camera& camera,
+                                  const Keypoints2& keypoints, double behind_penalty_px);
 
  protected:
   double factor_value(int f, const StateView& view) const override;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "scene/actions.h"
 
@@ -31,6 +32,14 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
+}
+
+// `s` trimmed and folded: the key find() compares against.
+std::string folded_name(std::string_view s) {
+  s = trim(s);
+  std::string out(s.size(), '\0');
+  for (size_t i = 0; i < s.size(); ++i) out[i] = fold(s[i]);
+  return out;
 }
 
 bool same_name(std::string_view a, std::string_view b) {
@@ -108,6 +117,8 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
 
   CategoryTable table;
   table.unknown_ = -1;
+  // Folded spelling -> category, to refuse a spelling that two categories share.
+  std::unordered_map<std::string, int> owner;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string path = "/categories/" + std::to_string(i);
     const json& e = list[i];
@@ -140,12 +151,14 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
     std::vector<std::string> spellings = c.aliases;
     spellings.push_back(c.name);
     for (const std::string& n : spellings) {
-      for (const Category& other : table.categories_) {
-        bool clash = same_name(n, other.name);
-        for (const std::string& a : other.aliases) clash = clash || same_name(n, a);
-        if (clash) fail(path, "\"" + n + "\" already names category \"" + other.name + "\"");
-      }
+      if (auto it = owner.find(folded_name(n)); it != owner.end())
+        fail(path, "\"" + n + "\" already names category \"" + table.categories_[it->second].name + "\"");
     }
+    const int index = static_cast<int>(table.categories_.size());
+    for (const std::string& n : spellings) owner.emplace(folded_name(n), index);
+    // find()'s order: each category's name, then its aliases.
+    table.spellings_.push_back({folded_name(c.name), index});
+    for (const std::string& a : c.aliases) table.spellings_.push_back({folded_name(a), index});
     if (auto it = e.find("support_prior"); it != e.end()) {
       const std::string p = path + "/support_prior";
       if (!it->is_object()) fail(p, "expected an object of parent -> probability");
@@ -185,12 +198,14 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
 }
 
 int CategoryTable::find(std::string_view name) const {
-  for (int i = 0; i < size(); ++i) {
-    const Category& c = categories_[i];
-    if (same_name(name, c.name)) return i;
-    for (const std::string& a : c.aliases) {
-      if (same_name(name, a)) return i;
-    }
+  // Against the folded spellings (same_name without folding the table's side each time:
+  // building the table checks every support prior's parent, thousands of lookups).
+  name = trim(name);
+  for (const Spelling& sp : spellings_) {
+    if (sp.folded.size() != name.size()) continue;
+    size_t i = 0;
+    while (i < name.size() && fold(name[i]) == sp.folded[i]) ++i;
+    if (i == name.size()) return sp.category;
   }
   return unknown_;
 }

@@ -53,6 +53,11 @@ class CategoryTable {
  private:
   std::vector<Category> categories_;
   int unknown_ = 0;
+  struct Spelling {
+    std::string folded;  // trimmed, lower case, ' ' and '-' as '_'
+    int category;
+  };
+  std::vector<Spelling> spellings_;  // every name and alias, in find()'s order
 };
 
 }  // namespace holistic
