@@ -296,6 +296,53 @@ TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   }
 }
 
+TEST(HoiPriors, ASofaSeatsItsSitterWhereverAlongItTheySit) {
+  const HoiPrior& sit = HoiPriors::builtin()[kSit];
+  // A 2.2 m sofa turned 0.4 rad (its long axis (cos 0.4, sin 0.4)), seat at its top, and a
+  // 0.5 m chair: the sofa reaches 1.1 - 0.3 = 0.8 m either way from its middle, the
+  // chair not at all.
+  const YawBox sofa{Vec3(1, 4, -0.8), Vec3(2.2, 0.9, 0.8), 0.4};
+  const YawBox chair{Vec3(1, 4, -0.8), Vec3(0.5, 0.55, 0.8), 0.4};
+  Vec3 axis;
+  EXPECT_NEAR(HoiPrior::seat_reach(sofa, &axis), 0.8, 1e-12);
+  EXPECT_NEAR(axis.x(), std::cos(0.4), 1e-12);
+  Vec3 chair_axis;
+  EXPECT_EQ(HoiPrior::seat_reach(chair, &chair_axis), 0.0);
+  // Seated at the prior's mean offset from a place 0.5 m along the seat, facing out of
+  // the sofa (yaw 0.4 - pi/2): that place is the anchor, at the least energy.
+  auto seated_at = [&](const Vec3& place, double yaw) {
+    HumanPose p;
+    p.yaw = yaw;
+    const Vec3& d = sit.mean_m;
+    p.pelvis_in_world = place - Vec3(std::cos(yaw) * d.x() - std::sin(yaw) * d.y(),
+                                     std::sin(yaw) * d.x() + std::cos(yaw) * d.y(), d.z());
+    return HumanGeometry::from_pose(p);
+  };
+  const double yaw = 0.4 - std::acos(-1.0) / 2;
+  const Vec3 middle = sit.anchor_of(sofa, 1.0);
+  const HumanGeometry end = seated_at(middle + 0.5 * axis, yaw);
+  const Vec3 a = sit.anchor_for(sofa, 1.0, end.joints, yaw);
+  EXPECT_NEAR((a - (middle + 0.5 * axis)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(sit.energy(end.joints, yaw, a), sit.log_normalizer, 1e-9);
+  // Beyond the seat's reach the anchor stops at its end; a chair's is its middle.
+  const HumanGeometry beyond = seated_at(middle + 1.5 * axis, yaw);
+  EXPECT_NEAR((sit.anchor_for(sofa, 1.0, beyond.joints, yaw) - (middle + 0.8 * axis)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((sit.anchor_for(chair, 1.0, end.joints, yaw) - sit.anchor_of(chair, 1.0)).norm(), 0.0, 1e-12);
+  // The anchor is the least energy along the seat for any pose, also sitting askew: no
+  // place on a fine scan of the seat scores lower.
+  Rng rng(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double y = rng.uniform(-3.2, 3.2);
+    const HumanGeometry g = seated_at(middle + rng.uniform(-1.5, 1.5) * axis +
+                                          Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.1, 0.1)), y);
+    const double best = sit.energy(g.joints, y, sit.anchor_for(sofa, 1.0, g.joints, y));
+    for (double t = -0.8; t <= 0.8; t += 0.01) EXPECT_GE(sit.energy(g.joints, y, middle + t * axis), best - 1e-9);
+  }
+  // Centre-anchored priors are untouched.
+  const HoiPrior& sit_at = HoiPriors::builtin()[kSitAt];
+  EXPECT_EQ(sit_at.anchor_for(sofa, 1.0, end.joints, yaw), sofa.center);
+}
+
 // The body's seat drop (support) and the sit prior's height (interaction) are one fact.
 TEST(HoiPriors, SitPriorHeightIsTheBodysSeatDrop) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];

@@ -156,13 +156,15 @@ void expect_actions_next_to_their_objects(const std::vector<SynthScene>& all) {
       const SceneObject& o = s.objects[s.find_object(r.object)];
       EXPECT_TRUE(CategoryTable::builtin().takes_part_in(o.category, r.action));
       // The object's anchor (its centre; a seat's surface as the model reads it, half a
-      // chair's or sofa's box up and a stool's top) is near the prior's best place:
+      // chair's or sofa's box up and a stool's top, at the place sat on) is near the
+      // prior's best place:
       // within 0.3 m for hand objects, 0.35 m for seats (the shifted world's seats are
       // not where the model's fraction of the box puts them), 0.45 m for tables (a chair
       // is pushed back until it clears the table).
       const HoiPrior& prior = priors[a];
-      const Vec3 anchor = prior.anchor_of(*o.box3d, o.label == "chair" || o.label == "sofa" ? 0.45 / 0.85 : 1.0);
       const Joints3 j = h.pose->joints_in_world();
+      const Vec3 anchor =
+          prior.anchor_for(*o.box3d, o.label == "chair" || o.label == "sofa" ? 0.45 / 0.85 : 1.0, j, h.pose->yaw);
       double d = INFINITY;
       if (prior.nearest) {
         for (int k : prior.key_joints) {

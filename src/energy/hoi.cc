@@ -25,7 +25,8 @@ double HoiTerm::factor_value(int f, const StateView& view) const {
   const HumanGeometry& h = view.human(e.human);
   const HoiPrior& prior = (*priors_)[e.action];
   const double k = prior.energy(h.joints, h.pose.yaw,
-                                prior.anchor_of(view.object(e.object), problem_->objects[e.object].seat_height_fraction));
+                                prior.anchor_for(view.object(e.object), problem_->objects[e.object].seat_height_fraction,
+                                                 h.joints, h.pose.yaw));
   const double c = problem_->hoi_outlier_nats;
   if (!(c > 0)) return k;
   return prior.log_normalizer + soft_min(k - prior.log_normalizer, c);

@@ -1,6 +1,7 @@
 // Interaction energy (paper eq. 4): for each HOI edge (person, action, object),
 // K = -log N3(offset; mu_a, Sigma_a) of the offset from the action's key joint to the
-// object's centre in the person's frame (hoi_prior.h).
+// object's anchor in the person's frame (hoi_prior.h: the centre, or for sit the seat's
+// place the person sits on).
 //
 // With problem.hoi_outlier_nats = C > 0 the factor is robust: with m = K - K_min (half
 // the squared Mahalanobis distance), it is K_min - log(exp(-m) + exp(-C)), the Gaussian

@@ -1,5 +1,6 @@
 #include "energy/hoi_prior.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -50,6 +51,35 @@ double HoiPrior::energy(const Joints3& joints, double yaw, const Vec3& center) c
   double best = INFINITY;
   for (int j : key_joints) best = std::min(best, energy(to_person(center - joints[j], yaw)));
   return best;
+}
+
+double HoiPrior::seat_reach(const YawBox& box, Vec3* axis) {
+  double s, c;
+  cached_sincos(box.yaw, &s, &c);
+  const bool along_x = std::abs(box.size.x()) >= std::abs(box.size.y());
+  *axis = along_x ? Vec3(c, s, 0) : Vec3(-s, c, 0);
+  const double half = 0.5 * std::abs(along_x ? box.size.x() : box.size.y());
+  // A seat of one place (an armchair, however wide) seats its sitter in its middle.
+  if (half < 2 * kSeatHalfWidthM) return 0.0;
+  return half - kSeatHalfWidthM;
+}
+
+Vec3 HoiPrior::anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints,
+                          double yaw) const {
+  const Vec3 middle = anchor_of(box, seat_height_fraction);
+  if (anchor != Anchor::kSeat) return middle;
+  Vec3 axis;
+  const double reach = seat_reach(box, &axis);
+  if (!(reach > 0)) return middle;
+  // The offset is o0 + t u in the person frame; its energy, a quadratic in t, is least at
+  // t = -u' I (o0 - mean) / (u' I u), clamped to the seat.
+  const Vec3 o0 = to_person(middle - mean_key(*this, joints), yaw);
+  const Vec3 u = to_person(axis, yaw);
+  const Vec3 Iu = information * u;
+  const double curvature = u.dot(Iu);
+  if (!(curvature > 0)) return middle;
+  const double t = std::clamp(-Iu.dot(o0 - mean_m) / curvature, -reach, reach);
+  return middle + t * axis;
 }
 
 Vec3 HoiPrior::best_anchor(const Joints3& joints, double yaw) const {

@@ -44,6 +44,19 @@ struct HoiPrior {
     if (anchor == Anchor::kCenter) return box.center;
     return Vec3(box.center.x(), box.center.y(), box.bottom_z() + seat_height_fraction * box.size.z());
   }
+  // The anchor point for one person (world frame, metres): for kSeat, anchor_of's point
+  // moved along the seat's long axis, within seat_reach of its middle, to where this
+  // person's energy is least (a sofa seats three, a bench a row: a sitter at one end is
+  // not pulled to the middle, nor the sofa to the sitter). kSeat priors take the mean of
+  // their key joints. For kCenter, the box centre.
+  Vec3 anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints_in_world,
+                  double person_yaw) const;
+  // The seat's long horizontal axis (world frame, unit) and how far along it from the
+  // middle one may sit: half the length less kSeatHalfWidthM on a seat of two places or
+  // more (at least 4 kSeatHalfWidthM long), 0 on a seat of one.
+  static double seat_reach(const YawBox& box, Vec3* axis_in_world);
+  // Half the width of one place on a seat (m): a sofa cushion is 0.5-0.65 m wide.
+  static constexpr double kSeatHalfWidthM = 0.3;
   // The centre of a box of height `height_m` whose anchor point is `anchor_point`.
   Vec3 center_for_anchor(const Vec3& anchor_point, double height_m, double seat_height_fraction) const {
     if (anchor == Anchor::kCenter) return anchor_point;

@@ -232,7 +232,8 @@ int match_interactions(const SceneState& state, const InferOptions& options,
       const Vec3 best = prior.best_anchor(g.joints, g.pose.yaw);
       for (int i = 0; i < problem->num_objects(); ++i) {
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
-        const Vec3 anchor = prior.anchor_of(state.objects[i], problem->objects[i].seat_height_fraction);
+        const Vec3 anchor =
+            prior.anchor_for(state.objects[i], problem->objects[i].seat_height_fraction, g.joints, g.pose.yaw);
         if ((anchor - best).norm() > options.hoi_match_radius_m) continue;
         const double k = prior.energy(g.joints, g.pose.yaw, anchor);
         candidates.push_back({k, h, action, i});

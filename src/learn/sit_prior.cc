@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "energy/hoi_prior.h"
 #include "learn/json_layout.h"
 #include "scene/skeleton.h"
 
@@ -158,7 +159,13 @@ SitMeasurement measure_sitting(const std::vector<I3dbRecording>& recordings, con
       // fraction is): where the category's seat is for furniture standing on its floor.
       const YawBox& box = obj.box_in_world;
       const double bottom = box.bottom_z() + std::min(obj.parts_bottom_above_floor_m, 0.0);
-      const Vec3 anchor(box.center.x(), box.center.y(), bottom + fraction * (box.top_z() - bottom));
+      const Vec3 middle(box.center.x(), box.center.y(), bottom + fraction * (box.top_z() - bottom));
+      // On a seat of several places, the place the person sits on: the middle moved along
+      // the seat's long axis under the pelvis, as far as the seat reaches (the energy's
+      // HoiPrior::anchor_for; a sofa's end sitter is not an offset from its middle).
+      Vec3 axis;
+      const double reach = HoiPrior::seat_reach(box, &axis);
+      const Vec3 anchor = middle + std::clamp(axis.dot(pelvis - middle), -reach, reach) * axis;
       const HumanPose pose = HumanPose::from_joints(c.joints);
       I3dbSitFrame s;
       s.recording = r.name;

@@ -239,20 +239,30 @@ bool RoomBuilder::add_person(int k) {
   Vec3 sit_target = Vec3::Zero(), at_target = Vec3::Zero();
   double base_yaw = 0;
   Vec3 base_pelvis = Vec3::Zero();
+  Vec3 seat_place = Vec3::Zero();  // the seat's centre, moved to the place sat on
   if (sitting) {
     const YawBox& s = *scene_.objects[seat].box3d;
     const std::string& l = scene_.objects[seat].label;
+    // On a seat of several places (a sofa, a bench) the sitter takes any of them, as on
+    // i3DB's couches, where people sat 0.4-0.9 m from the middle (docs/priors.md); at a
+    // table, the place in front of it.
+    Vec3 axis;
+    const double reach = HoiPrior::seat_reach(s, &axis);
+    double along = 0;
+    if (reach > 0 && table >= 0) along = std::clamp(axis.dot(scene_.objects[table].box3d->center - s.center), -reach, reach);
+    else if (reach > 0) along = rng_.uniform(-reach, reach);
+    seat_place = s.center + along * axis;
     base_yaw = s.yaw + ((l == "chair" || l == "stool") ? 0.0 : M_PI / 2);
     if (table >= 0) {
       // Face the table: the chair's yaw already does, up to its placement noise.
       const YawBox& t = *scene_.objects[table].box3d;
-      const Vec3 d = t.center - s.center;
+      const Vec3 d = t.center - seat_place;
       base_yaw = std::atan2(d.y(), d.x());
       at_target = draw_offset(priors[kSitAt], options_.hoi_spread, rng_);
     }
     base_yaw += 0.05 * clipped_normal(rng_);
     sit_target = draw_offset(priors[kSit], options_.hoi_spread, rng_);
-    base_pelvis = s.center - rotate_z(sit_target, base_yaw);
+    base_pelvis = seat_place - rotate_z(sit_target, base_yaw);
     // Default world: unscaled offsets, as a document keeps world joints only and reads
     // back with scale 1, so the seat drop and ankle height are what the scale-1 reading of
     // the truth sees. The shifted world's drop grows with the body (and varies).
@@ -264,7 +274,7 @@ bool RoomBuilder::add_person(int k) {
   auto hoi_cost = [&](const HumanPose& p) {
     double c = 0;
     if (seat >= 0) {
-      const Vec3 d = person_offset(p, kPelvis, -1, scene_.objects[seat].box3d->center) - sit_target;
+      const Vec3 d = person_offset(p, kPelvis, -1, seat_place) - sit_target;
       c += 0.5 * d.dot(priors[kSit].information * d);
     }
     if (table >= 0) {
