@@ -178,6 +178,30 @@ TEST(Categories, TableCoversTheSpec) {
   }
 }
 
+TEST(Categories, TheBuiltInTableIsTheShippedFile) {
+  // The binary embeds data/categories.json without its source notes (cmake/EmbedFile.cmake):
+  // every field the code reads must survive, value for value.
+  std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/categories.json");
+  ASSERT_TRUE(in.good());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const CategoryTable file = CategoryTable::from_json_text(text);
+  const CategoryTable& t = CategoryTable::builtin();
+  ASSERT_EQ(t.size(), file.size());
+  EXPECT_EQ(t.unknown_index(), file.unknown_index());
+  for (int i = 0; i < t.size(); ++i) {
+    const Category &a = t[i], &b = file[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.size_mean_m, b.size_mean_m) << a.name;
+    EXPECT_EQ(a.size_std_m, b.size_std_m) << a.name;
+    EXPECT_EQ(a.container, b.container) << a.name;
+    EXPECT_EQ(a.small, b.small) << a.name;
+    EXPECT_EQ(a.support_prior, b.support_prior) << a.name;
+    EXPECT_EQ(a.interactions, b.interactions) << a.name;
+    EXPECT_EQ(a.aliases, b.aliases) << a.name;
+    EXPECT_EQ(a.seat_height_fraction, b.seat_height_fraction) << a.name;
+  }
+}
+
 TEST(Categories, Lookups) {
   const CategoryTable& t = CategoryTable::builtin();
   auto name = [&](const char* n) { return t[t.find(n)].name; };
