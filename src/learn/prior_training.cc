@@ -94,7 +94,8 @@ ojson sit_entry(const ojson& current, const SitMeasurement& m, const SitPriorOpt
                       ", over a seat part " + std::to_string(m.frames.size());
   prov["offset"] = "anchor minus pelvis in the person frame; anchor = the object box's centre at bottom + "
                    "seat_height_fraction x height, moved along the seat's long axis to under the pelvis on a seat of "
-                   "several places (1.2 m long or more; up to half its length less 0.3 m: HoiPrior::anchor_for); frames weighted 1 / frames of their seat visit; lateral mean 0 "
+                   "several places (1.2 m long or more; up to half its length less 0.3 m: HoiPrior::anchor_for); "
+                   "frames weighted 1 / frames of their seat visit; lateral mean 0 "
                    "and spread the rms of y (seats are left-right symmetric)";
   prov["measured_mean_m"] = vec_json(Vec3(round_to(m.mean_m.x(), 3), round_to(m.mean_m.y(), 3), round_to(m.mean_m.z(), 3)));
   prov["measured_std_m"] = vec_json(Vec3(round_to(m.std_m.x(), 3), round_to(m.std_m.y(), 3), round_to(m.std_m.z(), 3)));
