@@ -64,6 +64,12 @@ double HoiPrior::seat_reach(const YawBox& box, Vec3* axis) {
   return half - kSeatHalfWidthM;
 }
 
+Vec3 HoiPrior::seat_place_toward(const YawBox& box, const Vec3& middle, const Vec3& point) {
+  Vec3 axis;
+  const double reach = seat_reach(box, &axis);
+  return middle + std::clamp(axis.dot(point - middle), -reach, reach) * axis;
+}
+
 Vec3 HoiPrior::anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints,
                           double yaw) const {
   const Vec3 middle = anchor_of(box, seat_height_fraction);

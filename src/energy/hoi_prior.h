@@ -55,6 +55,10 @@ struct HoiPrior {
   // middle one may sit: half the length less kSeatHalfWidthM on a seat of two places or
   // more (at least 4 kSeatHalfWidthM long), 0 on a seat of one.
   static double seat_reach(const YawBox& box, Vec3* axis_in_world);
+  // The place on the seat nearest to `point` (world frame): `middle` (the seat's middle,
+  // at whatever height the caller takes) moved along the long axis toward it, within
+  // seat_reach.
+  static Vec3 seat_place_toward(const YawBox& box, const Vec3& middle, const Vec3& point);
   // Half the width of one place on a seat (m): a sofa cushion is 0.5-0.65 m wide.
   static constexpr double kSeatHalfWidthM = 0.3;
   // The centre of a box of height `height_m` whose anchor point is `anchor_point`.

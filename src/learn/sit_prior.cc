@@ -163,9 +163,7 @@ SitMeasurement measure_sitting(const std::vector<I3dbRecording>& recordings, con
       // On a seat of several places, the place the person sits on: the middle moved along
       // the seat's long axis under the pelvis, as far as the seat reaches (the energy's
       // HoiPrior::anchor_for; a sofa's end sitter is not an offset from its middle).
-      Vec3 axis;
-      const double reach = HoiPrior::seat_reach(box, &axis);
-      const Vec3 anchor = middle + std::clamp(axis.dot(pelvis - middle), -reach, reach) * axis;
+      const Vec3 anchor = HoiPrior::seat_place_toward(box, middle, pelvis);
       const HumanPose pose = HumanPose::from_joints(c.joints);
       I3dbSitFrame s;
       s.recording = r.name;

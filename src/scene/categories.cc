@@ -150,15 +150,17 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
     // A name or alias meaning two categories would make find() depend on table order.
     std::vector<std::string> spellings = c.aliases;
     spellings.push_back(c.name);
-    for (const std::string& n : spellings) {
-      if (auto it = owner.find(folded_name(n)); it != owner.end())
-        fail(path, "\"" + n + "\" already names category \"" + table.categories_[it->second].name + "\"");
+    std::vector<std::string> folded(spellings.size());
+    for (size_t k = 0; k < spellings.size(); ++k) {
+      folded[k] = folded_name(spellings[k]);
+      if (auto it = owner.find(folded[k]); it != owner.end())
+        fail(path, "\"" + spellings[k] + "\" already names category \"" + table.categories_[it->second].name + "\"");
     }
     const int index = static_cast<int>(table.categories_.size());
-    for (const std::string& n : spellings) owner.emplace(folded_name(n), index);
-    // find()'s order: each category's name, then its aliases.
-    table.spellings_.push_back({folded_name(c.name), index});
-    for (const std::string& a : c.aliases) table.spellings_.push_back({folded_name(a), index});
+    for (const std::string& f : folded) owner.emplace(f, index);
+    // find()'s order: each category's name (the last spelling), then its aliases.
+    table.spellings_.push_back({folded.back(), index});
+    for (size_t k = 0; k + 1 < folded.size(); ++k) table.spellings_.push_back({folded[k], index});
     if (auto it = e.find("support_prior"); it != e.end()) {
       const std::string p = path + "/support_prior";
       if (!it->is_object()) fail(p, "expected an object of parent -> probability");

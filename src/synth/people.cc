@@ -248,10 +248,8 @@ bool RoomBuilder::add_person(int k) {
     // table, the place in front of it.
     Vec3 axis;
     const double reach = HoiPrior::seat_reach(s, &axis);
-    double along = 0;
-    if (reach > 0 && table >= 0) along = std::clamp(axis.dot(scene_.objects[table].box3d->center - s.center), -reach, reach);
-    else if (reach > 0) along = rng_.uniform(-reach, reach);
-    seat_place = s.center + along * axis;
+    if (table >= 0) seat_place = HoiPrior::seat_place_toward(s, s.center, scene_.objects[table].box3d->center);
+    else seat_place = s.center + (reach > 0 ? rng_.uniform(-reach, reach) : 0.0) * axis;
     base_yaw = s.yaw + ((l == "chair" || l == "stool") ? 0.0 : M_PI / 2);
     if (table >= 0) {
       // Face the table: the chair's yaw already does, up to its placement noise.
