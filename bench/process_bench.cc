@@ -4,7 +4,8 @@
 // schedule on the bundled example and on rooms of 1, 4 and 17 objects with one person
 // (built with the synth library, written once to a temporary folder). Each figure is
 // the median of 15 processes. HOLISTIC_BENCH_BIN=/path/to/holistic times another build
-// (e.g. an older one, for a before/after ratio in one run).
+// (e.g. an older one, for a before/after ratio in one run); HOLISTIC_BENCH_KEEP=DIR
+// writes the scenes into DIR and keeps them (to profile one process by hand).
 #include <benchmark/benchmark.h>
 
 #include <fcntl.h>
@@ -29,11 +30,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Removed at exit.
+// Removed at exit, unless HOLISTIC_BENCH_KEEP names it.
 struct WorkDir {
-  fs::path path = fs::temp_directory_path() / ("holistic_process_bench_" + std::to_string(::getpid()));
+  const char* keep = std::getenv("HOLISTIC_BENCH_KEEP");
+  fs::path path = keep && *keep ? fs::path(keep)
+                                : fs::temp_directory_path() /
+                                      ("holistic_process_bench_" + std::to_string(::getpid()));
   WorkDir() { fs::create_directories(path); }
   ~WorkDir() {
+    if (keep && *keep) return;
     std::error_code ec;
     fs::remove_all(path, ec);
   }

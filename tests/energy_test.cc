@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "alloc_counter.h"
 #include "energy/collision.h"
@@ -200,6 +201,50 @@ TEST(HumanVolume, PartsCoverTheBodyAndSoleIsOnTheFloor) {
   EXPECT_NEAR(g.sole_z(), std::min(g.joints[kLeftAnkle].z(), g.joints[kRightAnkle].z()) - kAnkleHeightM, 1e-12);
   for (const YawBox& b : g.parts) EXPECT_GE(b.bottom_z(), g.bottom_z - 1e-12);
   EXPECT_GT(g.bound_radius, 0.1);
+}
+
+// A translated person is placed from the shape it kept: bit for bit the rebuilt geometry
+// (joints, parts, bounds), and the joints are the pose's own joints_in_world.
+TEST(HumanVolume, PlacingAKeptShapeIsBitForBitTheRebuild) {
+  Rng rng(11);
+  const auto same = [](const Vec3& a, const Vec3& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    HumanPose p = testing::random_pose(rng, Vec3(rng.normal(), 2 + rng.uniform() * 3, -1 + rng.normal() * 0.3),
+                                       trial % 2 == 0);
+    p.yaw = (rng.uniform() - 0.5) * 8.0;
+    p.scale = 0.7 + 0.6 * rng.uniform();
+    const HumanShape shape = HumanShape::of(p);
+    ASSERT_TRUE(shape.fits(p));
+    p.pelvis_in_world += Vec3(rng.normal(), rng.normal(), 0.1 * rng.normal());
+    ASSERT_TRUE(shape.fits(p));
+    const HumanGeometry rebuilt = HumanGeometry::from_pose(p);
+    HumanGeometry placed;
+    placed.pose = p;
+    placed.place(shape);
+    const Joints3 joints = p.joints_in_world();
+    for (int j = 0; j < kNumJoints; ++j) {
+      ASSERT_TRUE(same(placed.joints[j], rebuilt.joints[j])) << "trial " << trial << " joint " << j;
+      ASSERT_TRUE(same(rebuilt.joints[j], joints[j])) << "trial " << trial << " joint " << j;
+    }
+    for (int k = 0; k < kNumBodyParts; ++k) {
+      ASSERT_TRUE(same(placed.parts[k].center, rebuilt.parts[k].center)) << "trial " << trial << " part " << k;
+      ASSERT_TRUE(same(placed.parts[k].size, rebuilt.parts[k].size)) << "trial " << trial << " part " << k;
+      ASSERT_EQ(placed.parts[k].yaw, rebuilt.parts[k].yaw);
+    }
+    ASSERT_TRUE(same(placed.bound_center, rebuilt.bound_center));
+    ASSERT_EQ(placed.bound_radius, rebuilt.bound_radius);
+    ASSERT_EQ(placed.bottom_z, rebuilt.bottom_z);
+    ASSERT_EQ(placed.top_z, rebuilt.top_z);
+    // Turned or scaled, the shape no longer fits.
+    HumanPose turned = p, grown = p;
+    turned.yaw = std::nextafter(p.yaw, 10.0);
+    grown.scale *= 1.01;
+    EXPECT_FALSE(shape.fits(turned));
+    EXPECT_FALSE(shape.fits(grown));
+  }
+  EXPECT_FALSE(HumanShape{}.fits(HumanPose{}));
 }
 
 TEST(HoiTerm, EnergyIsInvariantToTurningPersonAndObjectTogether) {

@@ -892,11 +892,16 @@ TEST(SceneFiles, MissingAndOversizedFiles) {
   }
 }
 
-TEST(SceneFiles, AtomicWriteLeavesNothingOnFailure) {
+// Synced or not, a write is atomic against a failure: the two modes differ only in
+// whether the data reach the disk before the rename.
+class AtomicWrites : public ::testing::TestWithParam<Sync> {};
+
+TEST_P(AtomicWrites, LeaveNothingOnFailure) {
+  const Sync sync = GetParam();
   TempDir dir;
   const fs::path missing = dir.path / "no_such_folder" / "out.json";
   try {
-    write_text_atomic(missing.string(), "{}");
+    write_text_atomic(missing.string(), "{}", sync);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos);
@@ -904,33 +909,48 @@ TEST(SceneFiles, AtomicWriteLeavesNothingOnFailure) {
   EXPECT_FALSE(fs::exists(missing.parent_path()));
   // Renaming onto a folder fails after the temp file exists: it must be removed.
   fs::create_directory(dir.path / "taken");
-  EXPECT_THROW(write_text_atomic((dir.path / "taken").string(), "{}"), std::runtime_error);
+  EXPECT_THROW(write_text_atomic((dir.path / "taken").string(), "{}", sync), std::runtime_error);
   EXPECT_EQ(dir.files(), std::vector<std::string>{"taken"});
   EXPECT_TRUE(fs::is_directory(dir.path / "taken"));
   // A scene that cannot be written leaves no file (and no partial one).
   Scene s = parse_scene_json(complete_doc(), "in.json");
   s.objects[0].box3d->center.x() = NAN;
-  EXPECT_THROW(write_scene_file((dir.path / "nan.json").string(), s), std::invalid_argument);
+  EXPECT_THROW(write_scene_file((dir.path / "nan.json").string(), s, sync), std::invalid_argument);
   EXPECT_EQ(dir.files(), std::vector<std::string>{"taken"});
+  // A good write replaces the old content whole and leaves no temporary beside it.
+  const fs::path out = dir.path / "out.json";
+  write_text_atomic(out.string(), "old", sync);
+  write_text_atomic(out.string(), std::string(100000, 'x'), sync);
+  EXPECT_EQ(slurp(out), std::string(100000, 'x'));
+  std::vector<std::string> files = dir.files();
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"out.json", "taken"}));
 }
 
 // Several files written as one step: a failure on any leaves every path as it was,
 // including files that existed before.
-TEST(SceneFiles, WritingSeveralFilesIsAllOrNothing) {
+TEST_P(AtomicWrites, OfSeveralFilesAreAllOrNothing) {
+  const Sync sync = GetParam();
   TempDir dir;
   const fs::path a = dir.path / "a.json", b = dir.path / "b.csv";
-  write_texts_atomic({{a.string(), "new a"}, {b.string(), "new b"}});
+  write_texts_atomic({{a.string(), "new a"}, {b.string(), "new b"}}, sync);
   EXPECT_EQ(slurp(a), "new a");
   EXPECT_EQ(slurp(b), "new b");
   const fs::path nowhere = dir.path / "no_such_folder" / "c.json";
-  EXPECT_THROW(write_texts_atomic({{a.string(), "newer a"}, {b.string(), "newer b"}, {nowhere.string(), "c"}}),
-               std::runtime_error);
+  EXPECT_THROW(
+      write_texts_atomic({{a.string(), "newer a"}, {b.string(), "newer b"}, {nowhere.string(), "c"}}, sync),
+      std::runtime_error);
   EXPECT_EQ(slurp(a), "new a");
   EXPECT_EQ(slurp(b), "new b");
   std::vector<std::string> files = dir.files();
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"a.json", "b.csv"}));
 }
+
+INSTANTIATE_TEST_SUITE_P(SceneFiles, AtomicWrites, ::testing::Values(Sync::kToDisk, Sync::kNone),
+                         [](const ::testing::TestParamInfo<Sync>& info) {
+                           return info.param == Sync::kToDisk ? "ToDisk" : "NoSync";
+                         });
 
 // Real COCO keypoints through the reader: pelvis lands between the hips, inside the box.
 TEST(SceneRealData, CocoKeypoints) {

@@ -70,7 +70,7 @@ int run_infer(const InferArgs& a) {
   try {
     std::vector<std::pair<std::string, std::string>> files = {{a.output, scene_to_text(result.scene)}};
     if (!a.trace.empty()) files.emplace_back(a.trace, trace_csv(result.report.trace));
-    write_texts_atomic(files);
+    write_texts_atomic(files, Sync::kNone);
   } catch (const std::exception& e) {
     std::cerr << "holistic infer: " << e.what() << "\n";
     return kExitBadInput;
@@ -104,7 +104,9 @@ Runner register_infer(CLI::App& app) {
   app.footer(
       "The output is the input document with every object's box3d, every person's joints3d,\n"
       "the camera's cam_from_world (and pitch, roll), the layout, relations (support, hoi)\n"
-      "and energy filled in. It is written atomically: a failed run leaves no output file.\n"
+      "and energy filled in. It is written atomically (a temporary file renamed into place):\n"
+      "a failed or killed run leaves no output file. It is not synced to disk (fsync); `holistic\n"
+      "batch`, which resumes from the files it finds, syncs each.\n"
       "Example: holistic infer examples/demo/scene.json -o out.json --seed 7 --trace trace.csv");
   return [a]() { return run_infer(*a); };
 }

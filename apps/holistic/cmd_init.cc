@@ -50,7 +50,7 @@ int run_init(const InitArgs& a) {
   InitResult result = init_scene(obs, options, cues);
   result.scene.meta["tool"] = "holistic " HOLISTIC_VERSION;
   try {
-    write_scene_file(a.output, result.scene);
+    write_scene_file(a.output, result.scene, Sync::kNone);
   } catch (const std::exception& e) {
     std::cerr << "holistic init: " << e.what() << "\n";
     return kExitBadInput;

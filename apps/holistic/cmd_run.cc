@@ -44,7 +44,7 @@ int run_run(const RunArgs& a) {
     if (!a.init_output.empty()) files.emplace_back(a.init_output, scene_to_text(result.initial));
     files.emplace_back(a.output, scene_to_text(result.scene));
     if (!a.trace.empty()) files.emplace_back(a.trace, trace_csv(result.infer.trace));
-    write_texts_atomic(files);
+    write_texts_atomic(files, Sync::kNone);
   } catch (const std::exception& e) {
     std::cerr << "holistic run: " << e.what() << "\n";
     return kExitBadInput;

@@ -129,9 +129,11 @@ void register_scene(py::module_& m) {
         "Reads a document and writes it back as the tool writes documents (text).");
   m.def("box_corners", &box_corners, py::arg("center"), py::arg("size"), py::arg("yaw"),
         "The 8 corners of a box3d (world frame, metres) in the scene format's order.");
-  m.def("write_text_atomic", &write_text_atomic, py::arg("path"), py::arg("text"),
+  m.def("write_text_atomic",
+        [](const std::string& path, const std::string& text) { write_text_atomic(path, text); },
+        py::arg("path"), py::arg("text"),
         py::call_guard<py::gil_scoped_release>(),
-        "Writes text to path atomically (a temporary beside it, then rename), as the tool writes its outputs.");
+        "Writes text to path atomically (a temporary beside it, synced to disk, then rename).");
 }
 
 }  // namespace holistic::python

@@ -70,7 +70,8 @@ Move draw_move(const Problem& problem, const InferOptions& o, double scale, Rng&
   return draw_dynamic(problem, node, o, scale, rng);
 }
 
-void apply_move(const Problem& problem, const Move& m, double multiple, NodeValue* out) {
+void apply_move(const Problem& problem, const Move& m, double multiple, NodeValue* out,
+                const HumanShape* shape) {
   const double d = m.step * multiple;
   if (m.node == kCameraNode) {
     CameraState& c = out->camera;
@@ -132,7 +133,8 @@ void apply_move(const Problem& problem, const Move& m, double multiple, NodeValu
     }
     default: break;
   }
-  out->human.update();
+  if (shape && shape->fits(p)) out->human.place(*shape);
+  else out->human.update();
 }
 
 void load_node(const SceneState& state, const Problem& problem, NodeId node, NodeValue* out) {

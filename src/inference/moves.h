@@ -47,8 +47,13 @@ Move draw_dynamic(const Problem& problem, NodeId node, const InferOptions& optio
                   Rng& rng);
 
 // Writes into *out the value of move.node after applying the move `multiple` times
-// (multiple = +1, -1 or +2). `out` must hold the node's current value on entry.
-void apply_move(const Problem& problem, const Move& move, double multiple, NodeValue* out);
+// (multiple = +1, -1 or +2). `out` must hold the node's current value on entry; of a
+// person only the pose is read (joints, parts and bounds are rebuilt from it). A person
+// whose moved pose `shape` fits (a translation keeps yaw and scale) is placed from the
+// shape instead of rebuilt: the same value, bit for bit, when the shape was made from
+// this person.
+void apply_move(const Problem& problem, const Move& move, double multiple, NodeValue* out,
+                const HumanShape* shape = nullptr);
 
 // Loads the current value of `node` from the state into *out.
 void load_node(const SceneState& state, const Problem& problem, NodeId node, NodeValue* out);

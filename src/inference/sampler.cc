@@ -8,12 +8,18 @@
 namespace holistic {
 namespace {
 
-// Copies only the member of a NodeValue that `node` uses: a whole value is over a
-// kilobyte (a person's pose and body geometry), while a box is 56 bytes.
+// Copies what a move of `node` starts from: the member of a NodeValue that the node
+// uses, and of a person only the pose, since a move rebuilds the rest (a whole person
+// is over a kilobyte, its pose 450 bytes, a box 56).
 void copy_node_value(const Problem& problem, NodeId node, const NodeValue& from, NodeValue* to) {
   if (node == kCameraNode) to->camera = from.camera;
   else if (node == kLayoutNode || problem.is_object_node(node)) to->box = from.box;
-  else to->human = from.human;
+  else to->human.pose = from.human.pose;
+}
+
+bool is_translation(Dynamic d) {
+  return d == Dynamic::kTranslateX || d == Dynamic::kTranslateY || d == Dynamic::kTranslateZ ||
+         d == Dynamic::kTranslateDepth;
 }
 
 }  // namespace
@@ -29,6 +35,7 @@ void Sampler::resync() {
   scratch_plus_ = *state_;
   scratch_minus_ = *state_;
   scratch_twice_ = *state_;
+  shapes_.assign(state_->humans.size(), HumanShape{});
   const StateView view(*state_);
   energy_ = model_.total(view);
   if (trace_) trace_terms_ = model_.terms(view);
@@ -98,10 +105,22 @@ bool Sampler::step(double temperature, double step_scale) {
   const Move move = draw_move(problem_, options_, step_scale, *rng_);
   const NodeId node = move.node;
 
-  load_node(*state_, problem_, node, &plus_);
+  // A translated person keeps its shape: placed, not rebuilt.
+  const HumanShape* shape = nullptr;
+  if (problem_.is_human_node(node)) {
+    const int j = problem_.human_index(node);
+    const HumanPose& pose = state_->humans[j].pose;
+    plus_.human.pose = pose;
+    if (is_translation(move.dynamic)) {
+      if (!shapes_[j].fits(pose)) shapes_[j] = HumanShape::of(pose);
+      shape = &shapes_[j];
+    }
+  } else {
+    load_node(*state_, problem_, node, &plus_);
+  }
   copy_node_value(problem_, node, plus_, &minus_);
-  apply_move(problem_, move, +1.0, &plus_);
-  apply_move(problem_, move, -1.0, &minus_);
+  apply_move(problem_, move, +1.0, &plus_, shape);
+  apply_move(problem_, move, -1.0, &minus_, shape);
 
   const StateView before(*state_);
   const double e0 = model_.local(before, node);
@@ -110,7 +129,7 @@ bool Sampler::step(double temperature, double step_scale) {
   const double d_plus = e_plus - e0, d_minus = e_minus - e0;
   const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
     copy_node_value(problem_, node, dir > 0 ? plus_ : minus_, &twice_);
-    apply_move(problem_, move, dir, &twice_);
+    apply_move(problem_, move, dir, &twice_, shape);
     return model_.local(StateView(*state_, problem_, node, twice_), node) - e0;
   });
   if (sign == 0) return false;

@@ -76,6 +76,10 @@ class Sampler {
   std::vector<TraceRow>* trace_ = nullptr;
   TermValues trace_terms_{};
   NodeValue plus_, minus_, twice_;
+  // Per person, the shape of its pose in the state when last translated (stale once its
+  // yaw or scale changes; dropped by resync, since only the sampler's moves keep a
+  // person's local joints as they are).
+  std::vector<HumanShape> shapes_;
   SceneState scratch_plus_, scratch_minus_, scratch_twice_;
 };
 

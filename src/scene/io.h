@@ -57,17 +57,25 @@ nlohmann::json parse_json_document_file(const std::string& path);
 // JSON path of a non-finite number (JSON has none; it would come out as null).
 nlohmann::json scene_to_json(const Scene& scene);
 
+// Whether a write waits for the data to reach the disk (fsync) before the rename. Both
+// are atomic against a failing or killed process: a reader sees the old file or the
+// whole new one. kToDisk also survives a machine crash, at 1-6 ms a file here; what a
+// user reruns in a second (one `infer`) does not need it, a batch that resumes from the
+// files it finds does.
+enum class Sync { kToDisk, kNone };
+
 // Writes text to `path` atomically: a temporary file in the same folder, then rename.
 // On failure nothing is left at `path` (or the old file is untouched); throws
 // std::runtime_error naming the path.
-void write_text_atomic(const std::string& path, const std::string& text);
+void write_text_atomic(const std::string& path, const std::string& text, Sync sync = Sync::kToDisk);
 // Several files as one step: every text is written to a temporary file beside its path
 // first, and only when all are written are they renamed into place. A failure while
 // writing leaves every path as it was (a file that existed before keeps its content);
 // throws std::runtime_error naming the path.
-void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files);
+void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files,
+                        Sync sync = Sync::kToDisk);
 // The document as text: two-space indentation with arrays of numbers on one line.
 std::string scene_to_text(const Scene& scene);
-void write_scene_file(const std::string& path, const Scene& scene);
+void write_scene_file(const std::string& path, const Scene& scene, Sync sync = Sync::kToDisk);
 
 }  // namespace holistic

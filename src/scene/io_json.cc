@@ -382,10 +382,11 @@ std::string read_input_file(const std::string& path) {
 
 namespace {
 
-// Writes text to a fresh temporary file beside `path` and returns its name; the data are
-// on disk (fsync) before it returns, so a later rename makes it visible whole. On failure
-// nothing is left behind and std::runtime_error names the path.
-std::string stage_text(const std::string& path, const std::string& text) {
+// Writes text to a fresh temporary file beside `path` and returns its name; with
+// Sync::kToDisk the data are on disk (fsync) before it returns, so a later rename makes
+// it visible whole even after a crash. On failure nothing is left behind and
+// std::runtime_error names the path.
+std::string stage_text(const std::string& path, const std::string& text, Sync sync) {
   // Unique per process and per call, so concurrent writers never share a temp file.
   static std::atomic<unsigned> counter{0};
   const std::string tmp =
@@ -413,7 +414,7 @@ std::string stage_text(const std::string& path, const std::string& text) {
     done += static_cast<std::size_t>(n);
   }
   // Data on disk before the rename makes it visible: a crash leaves old or new, whole.
-  if (::fsync(fd) != 0) {
+  if (sync == Sync::kToDisk && ::fsync(fd) != 0) {
     const int err = errno;
     ::close(fd);
     fail("fsync failed", err);
@@ -424,8 +425,8 @@ std::string stage_text(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = stage_text(path, text);
+void write_text_atomic(const std::string& path, const std::string& text, Sync sync) {
+  const std::string tmp = stage_text(path, text, sync);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
@@ -433,10 +434,10 @@ void write_text_atomic(const std::string& path, const std::string& text) {
   }
 }
 
-void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
+void write_texts_atomic(const std::vector<std::pair<std::string, std::string>>& files, Sync sync) {
   std::vector<std::string> staged;
   try {
-    for (const auto& [path, text] : files) staged.push_back(stage_text(path, text));
+    for (const auto& [path, text] : files) staged.push_back(stage_text(path, text, sync));
   } catch (...) {
     for (const std::string& tmp : staged) ::unlink(tmp.c_str());
     throw;
@@ -507,10 +508,10 @@ std::string scene_to_text(const Scene& scene) {
   return text + "\n";
 }
 
-void write_scene_file(const std::string& path, const Scene& scene) {
+void write_scene_file(const std::string& path, const Scene& scene, Sync sync) {
   // Serialise fully before touching the file system, so a scene that cannot be written
   // (a non-finite number) leaves nothing behind.
-  write_text_atomic(path, scene_to_text(scene));
+  write_text_atomic(path, scene_to_text(scene), sync);
 }
 
 }  // namespace holistic
