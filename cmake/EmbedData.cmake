@@ -1,25 +1,32 @@
-# holistic_embed_text(<target> <symbol> <file>): compiles <file> into <target> as
-#   extern const char* const <symbol>;  (a NUL-terminated copy of the file)
-# so the shipped tables (categories, priors) travel inside the binary and a run never
-# depends on the working directory.
-function(holistic_embed_text target symbol file)
-  # Optional: ITEMS <array> DROP_ITEM <members...> DROP_TOP <members...> (EmbedFile.cmake).
+# holistic_embed_json(<target> <symbol> <file> [ITEMS <array>] [DROP_ITEM <members...>]
+#                     [DROP_TOP <members...>]): compiles <file> into <target> as
+#   extern const unsigned char <symbol>[];  extern const std::size_t <symbol>_size;
+# (the table as CBOR, read with nlohmann::json::from_cbor), so the shipped tables
+# (categories, priors, action weights) travel inside the binary, a run never depends on
+# the working directory, and no process lexes their text at start-up. DROP_TOP and
+# DROP_ITEM leave out members no code reads (cmake/embed/embed_json.cc).
+if(NOT TARGET holistic_embed_json_tool)
+  add_executable(holistic_embed_json_tool ${CMAKE_CURRENT_LIST_DIR}/embed/embed_json.cc)
+  target_link_libraries(holistic_embed_json_tool PRIVATE nlohmann_json::nlohmann_json)
+  set_target_properties(holistic_embed_json_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
+endif()
+
+function(holistic_embed_json target symbol file)
   cmake_parse_arguments(EMBED "" "ITEMS" "DROP_TOP;DROP_ITEM" ${ARGN})
   set(out "${CMAKE_CURRENT_BINARY_DIR}/embedded_${symbol}.cc")
-  set(drop "")
+  set(options "")
   if(EMBED_DROP_TOP)
     string(REPLACE ";" "," top "${EMBED_DROP_TOP}")
-    list(APPEND drop -DDROP_TOP=${top})
+    list(APPEND options --drop-top ${top})
   endif()
   if(EMBED_DROP_ITEM)
     string(REPLACE ";" "," item "${EMBED_DROP_ITEM}")
-    list(APPEND drop -DDROP_ITEM=${item} -DITEMS=${EMBED_ITEMS})
+    list(APPEND options --items ${EMBED_ITEMS} --drop-item ${item})
   endif()
   add_custom_command(
     OUTPUT "${out}"
-    COMMAND ${CMAKE_COMMAND} -DIN=${file} -DOUT=${out} -DSYMBOL=${symbol} ${drop}
-            -P "${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake"
-    DEPENDS "${file}" "${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake"
+    COMMAND holistic_embed_json_tool "${file}" "${out}" ${symbol} ${options}
+    DEPENDS "${file}" holistic_embed_json_tool
     VERBATIM)
   target_sources(${target} PRIVATE "${out}")
 endfunction()

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "alloc_counter.h"
 #include "energy/collision.h"
@@ -389,6 +391,15 @@ TEST(HoiPriors, ASofaSeatsItsSitterWhereverAlongItTheySit) {
 }
 
 // The body's seat drop (support) and the sit prior's height (interaction) are one fact.
+// The binary carries data/hoi_priors.json as CBOR (cmake/EmbedData.cmake): the priors
+// as the file has them, to the last digit of their full-precision text.
+TEST(HoiPriors, TheBuiltInPriorsAreTheShippedFile) {
+  std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/hoi_priors.json");
+  ASSERT_TRUE(in.good());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(HoiPriors::builtin().to_json_text(), HoiPriors::from_json_text(text).to_json_text());
+}
+
 TEST(HoiPriors, SitPriorHeightIsTheBodysSeatDrop) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];
   EXPECT_NEAR(-sit.mean_m.z(), kSeatDropM, 0.005);

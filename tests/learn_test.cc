@@ -146,6 +146,22 @@ TEST(ActionDetector, ShippedWeightsLoad) {
   EXPECT_EQ(d.meta().at("format"), "holistic-action-mlp/1");
 }
 
+// The binary carries data/action_mlp.json as CBOR (cmake/EmbedData.cmake): every weight,
+// bias and meta field as the file has it, bit for bit.
+TEST(ActionDetector, TheBuiltInWeightsAreTheShippedFile) {
+  std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/action_mlp.json");
+  ASSERT_TRUE(in.good());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const ActionDetector file = ActionDetector::from_json_text(text);
+  const ActionDetector& d = ActionDetector::builtin();
+  ASSERT_EQ(d.mlp().layers.size(), file.mlp().layers.size());
+  for (size_t k = 0; k < d.mlp().layers.size(); ++k) {
+    EXPECT_TRUE(d.mlp().layers[k].w == file.mlp().layers[k].w) << "layer " << k;
+    EXPECT_TRUE(d.mlp().layers[k].b == file.mlp().layers[k].b) << "layer " << k;
+  }
+  EXPECT_EQ(d.meta(), file.meta());
+}
+
 // The held-out views come from another stream than training's (seed + 1000003 is what
 // `train actions` reports; this test draws from yet another).
 std::vector<ActionSample> heldout(int n, std::uint64_t seed) {

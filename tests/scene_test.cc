@@ -179,7 +179,8 @@ TEST(Categories, TableCoversTheSpec) {
 }
 
 TEST(Categories, TheBuiltInTableIsTheShippedFile) {
-  // The binary embeds data/categories.json without its source notes (cmake/EmbedFile.cmake):
+  // The binary embeds data/categories.json as CBOR without its source notes
+  // (cmake/EmbedData.cmake):
   // every field the code reads must survive, value for value.
   std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/categories.json");
   ASSERT_TRUE(in.good());

@@ -12,7 +12,8 @@
 
 namespace holistic {
 namespace embedded {
-extern const char* const hoi_priors_json;
+extern const unsigned char hoi_priors_cbor[];
+extern const std::size_t hoi_priors_cbor_size;
 }
 
 namespace {
@@ -95,13 +96,17 @@ Vec3 HoiPrior::best_anchor(const Joints3& joints, double yaw) const {
 }
 
 HoiPriors HoiPriors::from_json_text(std::string_view text) {
-  HoiPriors out;
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw std::runtime_error(std::string("hoi priors: not JSON: ") + e.what());
   }
+  return from_json(doc);
+}
+
+HoiPriors HoiPriors::from_json(const nlohmann::json& doc) {
+  HoiPriors out;
   auto fail = [](const std::string& path, const std::string& why) {
     throw std::runtime_error("hoi priors: " + path + ": " + why);
   };
@@ -170,7 +175,8 @@ std::string HoiPriors::to_json_text() const {
 }
 
 const HoiPriors& HoiPriors::builtin() {
-  static const HoiPriors priors = from_json_text(embedded::hoi_priors_json);
+  static const HoiPriors priors = from_json(nlohmann::json::from_cbor(
+      embedded::hoi_priors_cbor, embedded::hoi_priors_cbor + embedded::hoi_priors_cbor_size));
   return priors;
 }
 

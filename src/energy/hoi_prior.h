@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "geometry/box.h"
 #include "geometry/types.h"
 #include "scene/actions.h"
@@ -82,6 +84,8 @@ class HoiPriors {
   static const HoiPriors& builtin();
   // Throws std::runtime_error naming the JSON path on malformed text.
   static HoiPriors from_json_text(std::string_view text);
+  // The same from a parsed document.
+  static HoiPriors from_json(const nlohmann::json& doc);
   std::string to_json_text() const;
 
   bool has(Action a) const { return present_[a]; }

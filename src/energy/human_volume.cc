@@ -59,6 +59,11 @@ HumanShape HumanShape::of(const HumanPose& pose) {
   part_box(scaled, cy, sy, kLeftThigh, rl, rl, rl, rl, &off[2], &size[2]);
   part_box(scaled, cy, sy, kRightShin, rl, rl, kAnkleHeightM * s, rl, &off[3], &size[3]);
   part_box(scaled, cy, sy, kLeftShin, rl, rl, kAnkleHeightM * s, rl, &off[4], &size[4]);
+  for (int k = 0; k < kNumBodyParts; ++k) {
+    YawBox b;
+    b.size = size[k];
+    shape.part_radius[k] = b.footprint_radius();
+  }
   return shape;
 }
 
@@ -80,10 +85,11 @@ void HumanGeometry::place(const HumanShape& shape) {
   }
   bound_center = Vec3(px, py, 0.0);
   double radius = 0.0, bottom = 1e9, top = -1e9;
-  for (const YawBox& b : parts) {
+  for (int k = 0; k < kNumBodyParts; ++k) {
+    const YawBox& b = parts[k];
     const double dx = b.center.x() - bound_center.x(), dy = b.center.y() - bound_center.y();
     const double d = std::sqrt(dx * dx + dy * dy);
-    radius = std::max(radius, d + b.footprint_radius());
+    radius = std::max(radius, d + shape.part_radius[k]);
     bottom = std::min(bottom, b.bottom_z());
     top = std::max(top, b.top_z());
   }

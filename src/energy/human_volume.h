@@ -30,6 +30,7 @@ struct HumanShape {
   Joints3 joint_offset = zero_joints();                      // joint minus pelvis, metres
   std::array<Vec3, kNumBodyParts> part_offset{};             // part centre minus pelvis
   std::array<Vec3, kNumBodyParts> part_size{};               // metres, person frame
+  std::array<double, kNumBodyParts> part_radius{};           // YawBox::footprint_radius
 
   static HumanShape of(const HumanPose& pose);
   // True when made from a pose of this yaw and scale (bit for bit). The local joints are

@@ -8,7 +8,8 @@
 namespace holistic {
 
 namespace embedded {
-extern const char* const action_mlp_json;
+extern const unsigned char action_mlp_cbor[];
+extern const std::size_t action_mlp_cbor_size;
 }
 
 Eigen::VectorXd action_features(const Keypoints2& kp, double min_confidence) {
@@ -127,6 +128,10 @@ ActionDetector ActionDetector::from_json_text(const std::string& text) {
   } catch (const nlohmann::json::parse_error& e) {
     throw std::runtime_error(std::string("action weights: not JSON: ") + e.what());
   }
+  return from_json(std::move(doc));
+}
+
+ActionDetector ActionDetector::from_json(nlohmann::json doc) {
   if (!doc.is_object() || doc.value("format", "") != "holistic-action-mlp/1")
     throw std::runtime_error("action weights: format must be holistic-action-mlp/1");
   ActionMlp mlp;
@@ -152,7 +157,8 @@ ActionDetector ActionDetector::from_json_text(const std::string& text) {
 }
 
 const ActionDetector& ActionDetector::builtin() {
-  static const ActionDetector detector = from_json_text(embedded::action_mlp_json);
+  static const ActionDetector detector = from_json(nlohmann::json::from_cbor(
+      embedded::action_mlp_cbor, embedded::action_mlp_cbor + embedded::action_mlp_cbor_size));
   return detector;
 }
 

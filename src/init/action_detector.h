@@ -52,6 +52,8 @@ class ActionDetector {
   // Parses a weights document ({"format": "holistic-action-mlp/1", "actions": [...],
   // "layers": [...], ...}); throws std::runtime_error naming the problem.
   static ActionDetector from_json_text(const std::string& text);
+  // The same from a parsed document.
+  static ActionDetector from_json(nlohmann::json doc);
 
   ActionDetector() = default;
   ActionDetector(ActionMlp mlp, nlohmann::json meta);

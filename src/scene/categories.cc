@@ -12,7 +12,8 @@
 namespace holistic {
 
 namespace embedded {
-extern const char* const categories_json;
+extern const unsigned char categories_cbor[];
+extern const std::size_t categories_cbor_size;
 }
 
 namespace {
@@ -100,7 +101,8 @@ std::vector<std::string> get_strings(const json& obj, const std::string& path, c
 }  // namespace
 
 const CategoryTable& CategoryTable::builtin() {
-  static const CategoryTable table = from_json_text(embedded::categories_json);
+  static const CategoryTable table = from_json(
+      json::from_cbor(embedded::categories_cbor, embedded::categories_cbor + embedded::categories_cbor_size));
   return table;
 }
 
@@ -111,6 +113,10 @@ CategoryTable CategoryTable::from_json_text(std::string_view text) {
   } catch (const json::exception& e) {
     fail("", std::string("not valid JSON: ") + e.what());
   }
+  return from_json(doc);
+}
+
+CategoryTable CategoryTable::from_json(const nlohmann::json& doc) {
   if (!doc.is_object()) fail("", "expected a JSON object");
   const json& list = field(doc, "", "categories");
   if (!list.is_array() || list.empty()) fail("/categories", "expected a non-empty array");

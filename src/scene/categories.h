@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "geometry/types.h"
 
 namespace holistic {
@@ -36,6 +38,8 @@ class CategoryTable {
   // Parses a table from the JSON text of data/categories.json; throws std::runtime_error
   // naming the JSON path on malformed input.
   static CategoryTable from_json_text(std::string_view text);
+  // The same from a parsed document.
+  static CategoryTable from_json(const nlohmann::json& doc);
 
   // Index of the category named `name` or having it as an alias (case-insensitive,
   // spaces/underscores/hyphens equivalent); the index of "unknown" when none matches.
