@@ -273,6 +273,30 @@ TEST(Cli, ImportReadsABmpSizeThroughTheImageModule) {
   fs::remove_all(dir);
 }
 
+// The real benchmark's per-scene rows: one per route, scene and variant, the route first.
+TEST(Cli, RealBenchWritesItsPerSceneRows) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path dir = temp_dir();
+  const fs::path csv = dir / "per_scene.csv";
+  const Result r = run("bench --real " + (holistic::testing::shared_dir() / "data").string() +
+                       " --route perturbed --frames 2 --threads 1 --per-scene " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream lines(slurp(csv));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("route,scene,variant,iou2d,iou3d,", 0), 0u) << line;
+  int rows = 0, full = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    EXPECT_EQ(line.rfind("perturbed,", 0), 0u) << line;
+    full += line.find(",full,") != std::string::npos;
+  }
+  // 2 frames of each i3DB recording and the 4 SUN RGB-D rooms, 4 variants each.
+  EXPECT_EQ(rows, 4 * (2 + 2 + 4));
+  EXPECT_EQ(full, 2 + 2 + 4);
+  fs::remove_all(dir);
+}
+
 // The image's lines as a camera cue: used by default where the image is, recorded in
 // meta.init.camera.lines, and off on request; "on" without an image is bad input.
 TEST(Cli, LinesCueFromTheImageIsRecordedAndOptional) {

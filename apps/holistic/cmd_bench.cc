@@ -41,6 +41,24 @@ struct BenchArgs {
 };
 
 // `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
+std::string per_scene_csv(const BenchResult& r);
+
+// Every route's per-scene rows, each line led by its route.
+std::string real_per_scene_csv(const RealBenchResult& r) {
+  std::string out;
+  for (const RealRoute& route : r.routes) {
+    std::istringstream lines(per_scene_csv(route.bench));
+    std::string line;
+    bool header = true;
+    while (std::getline(lines, line)) {
+      if (header && out.empty()) out += "route," + line + "\n";
+      else if (!header) out += route.name + "," + line + "\n";
+      header = false;
+    }
+  }
+  return out;
+}
+
 int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   RealBenchOptions o;
   o.data_dir = a.real;
@@ -97,6 +115,14 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
     return kExitBadInput;
   }
   if (progress) progress->finish();
+  if (!a.per_scene.empty()) {
+    try {
+      write_text_atomic(a.per_scene, real_per_scene_csv(r));
+    } catch (const std::runtime_error& e) {
+      std::cerr << "holistic bench: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   if (!a.save.empty()) {
     try {
       for (const RealRoute& route : r.routes)
@@ -318,7 +344,7 @@ Runner register_bench(CLI::App& app) {
                "Also compare each result's energy with the truth's (sampler or model at fault?)");
   app.add_option("--save", a->save,
                  "Write DIR/<scene>/{gt,initial,full,no_hoi,no_physics}.json (for holistic eval --folder)");
-  app.add_option("--per-scene", a->per_scene, "Write per-scene, per-variant metrics as CSV to this file");
+  app.add_option("--per-scene", a->per_scene, "Write per-scene, per-variant metrics as CSV to this file (with --real, a row per route, scene and variant)");
   app.footer(
       "Variants: the initial state (init.json as is), the full model, w/o HOI (no interaction\n"
       "energy, matching or top-down sampling) and w/o physics (no support or collision energy).\n"
