@@ -273,6 +273,20 @@ TEST(Cli, ImportReadsABmpSizeThroughTheImageModule) {
   fs::remove_all(dir);
 }
 
+// An option of the synthetic benchmark given with --real, or one of --real's without
+// it, is refused by name rather than ignored.
+TEST(Cli, BenchRefusesOptionsOfTheOtherKind) {
+  const Result frames = run("bench --frames 3");
+  EXPECT_EQ(frames.code, 2) << frames.out;
+  EXPECT_NE(frames.out.find("--frames applies with --real only"), std::string::npos) << frames.out;
+  const Result modal = run("bench --real /no/such/folder --modal");
+  EXPECT_EQ(modal.code, 2) << modal.out;
+  EXPECT_NE(modal.out.find("--modal applies to synthetic scenes"), std::string::npos) << modal.out;
+  const Result count = run("bench --real /no/such/folder -n 5");
+  EXPECT_EQ(count.code, 2) << count.out;
+  EXPECT_NE(count.out.find("--count"), std::string::npos) << count.out;
+}
+
 // The real benchmark's per-scene rows: one per route, scene and variant, the route first.
 TEST(Cli, RealBenchWritesItsPerSceneRows) {
   HOLISTIC_REQUIRE_SHARED();

@@ -38,7 +38,16 @@ struct BenchArgs {
   bool i3db_adult = false;
   bool lines = false;        // --lines: the image's lines as init's camera cue (--real)
   std::string world = "model-priors";
+  // Options of one kind of benchmark only, to refuse rather than ignore them on the other.
+  std::vector<CLI::Option*> synthetic_only, real_only;
 };
+
+// The first option given on the command line among `options`, or null.
+const CLI::Option* first_given(const std::vector<CLI::Option*>& options) {
+  for (const CLI::Option* o : options)
+    if (o->count() > 0) return o;
+  return nullptr;
+}
 
 // `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
 std::string per_scene_csv(const BenchResult& r);
@@ -176,6 +185,11 @@ std::string per_scene_csv(const BenchResult& r) {
 }
 
 int run_bench_command(const BenchArgs& a) {
+  if (const CLI::Option* o = a.real.empty() ? first_given(a.real_only) : first_given(a.synthetic_only)) {
+    std::cerr << "holistic bench: " << o->get_name() << " applies "
+              << (a.real.empty() ? "with --real only" : "to synthetic scenes, not with --real") << "\n";
+    return kExitBadInput;
+  }
   BenchOptions options;
   if (!a.config.empty()) {
     try {
@@ -306,37 +320,41 @@ HOLISTIC_COMMAND("bench", "Run the paper's Tables 1-3 and the physics ablation o
 
 Runner register_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  app.add_option("-n,--count", a->count, "Number of generated scenes (default 200, the published benchmark)");
-  app.add_option("--seed", a->seed, "Seed of the first generated scene (default 1: seeds 1..200)");
+  a->synthetic_only.push_back(
+      app.add_option("-n,--count", a->count, "Number of generated scenes (default 200, the published benchmark)"));
+  app.add_option("--seed", a->seed, "Seed of the first generated scene (default 1: seeds 1..200); with --real, of the perturbations and the detector-like noise");
   app.add_option("--infer-seed", a->infer_seed, "Inference seed of the first scene (default 1)")
       ->each([a](const std::string&) { a->infer_seed_given = true; });
-  app.add_option("--folder", a->folder, "Read DIR/*/init.json and DIR/*/gt.json instead of generating scenes");
-  app.add_flag("--from-observations", a->from_observations,
-               "Start from `holistic init` on the 2D observations (obs.json) instead of the perturbed truth "
-               "(init.json): the full model is then what `holistic run` returns");
-  app.add_flag("--modal", a->modal,
-               "Generated scenes with modal detections (the visible part of each object, as real detectors "
-               "report; see holistic synth --modal) instead of the whole projection");
+  a->synthetic_only.push_back(
+      app.add_option("--folder", a->folder, "Read DIR/*/init.json and DIR/*/gt.json instead of generating scenes"));
+  a->synthetic_only.push_back(
+      app.add_flag("--from-observations", a->from_observations,
+                   "Start from `holistic init` on the 2D observations (obs.json) instead of the perturbed truth "
+                   "(init.json): the full model is then what `holistic run` returns (with --real: --route)"));
+  a->synthetic_only.push_back(
+      app.add_flag("--modal", a->modal,
+                   "Generated scenes with modal detections (the visible part of each object, as real detectors "
+                   "report; see holistic synth --modal) instead of the whole projection"));
   app.add_option("--real", a->real,
                  "The real-data benchmark on DIR (../shared/data: i3db/, sunrgbd-samples/, total3d-demo/) "
                  "instead of synthetic scenes; see docs/benchmark.md, \"Real data\"");
-  app.add_option("--frames", a->frames, "With --real: i3DB frames per recording, evenly spread (default 12; 0: all)");
-  app.add_option("--route", a->route,
+  a->real_only.push_back(app.add_option("--frames", a->frames, "With --real: i3DB frames per recording, evenly spread (default 12; 0: all)"));
+  a->real_only.push_back(app.add_option("--route", a->route,
                  "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
-                 "inference, from 2D alone) or all (default)");
-  app.add_flag("--i3db-adult-scale", a->i3db_adult,
+                 "inference, from 2D alone) or all (default)"));
+  a->real_only.push_back(app.add_flag("--i3db-adult-scale", a->i3db_adult,
                "With --real: scale each i3DB recording about the camera so its people have an adult's size "
-               "(its 3D is monocular; as recorded they measure 0.86 of a 1.75 m adult; docs/benchmark.md)");
-  app.add_flag("--lines", a->lines,
+               "(its 3D is monocular; as recorded they measure 0.86 of a 1.75 m adult; docs/benchmark.md)"));
+  a->real_only.push_back(app.add_flag("--lines", a->lines,
                "With --real: init takes the camera's pitch and roll and the room's yaw from the photo's straight "
-               "lines where there is a photo (SUN RGB-D, Total3D), as holistic init does by default");
-  app.add_flag("--camera-given", a->camera_given,
+               "lines where there is a photo (SUN RGB-D, Total3D), as holistic init does by default"));
+  a->real_only.push_back(app.add_flag("--camera-given", a->camera_given,
                "With --real: give init the true camera (rotation and height) on the observations route, to "
-               "see what the objects and people reach when the camera is right");
-  app.add_option("--world", a->world,
+               "see what the objects and people reach when the camera is right"));
+  a->synthetic_only.push_back(app.add_option("--world", a->world,
                  "Generated scenes' world: model-priors (default, the published benchmark: sizes, camera heights "
                  "and poses from the model's own tables) or shifted (the generator's own tables, which the model "
-                 "never sees; see holistic synth --world and docs/benchmark.md)");
+                 "never sees; see holistic synth --world and docs/benchmark.md)"));
   app.add_option("-j,--threads", a->threads, "Worker threads (default: all cores)");
   app.add_option("--config", a->config, "JSON file of inference options for the full model (see holistic infer)");
   app.add_flag("--json", a->json, "Print the results as JSON instead of tables");
