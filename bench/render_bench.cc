@@ -3,6 +3,7 @@
 // and all outputs together, as render_outputs() produces them for the command.
 #include <benchmark/benchmark.h>
 
+#include "render/image_io.h"
 #include "render/gltf.h"
 #include "render/overlay.h"
 #include "render/render.h"

@@ -234,7 +234,11 @@ TEST(Cli, ImageLibrariesLoadOnlyWhereUsed) {
   const Result drawn = run_with_env("LD_DEBUG=libs", "render " + out + " --out " + (dir / "pics").string() + " -q");
   ASSERT_EQ(drawn.code, 0) << drawn.out.substr(0, 2000);
   EXPECT_NE(drawn.out.find("holistic-images.so"), std::string::npos);
-  EXPECT_NE(drawn.out.find("libopencv_imgcodecs"), std::string::npos);
+  EXPECT_NE(drawn.out.find("libopencv_imgproc"), std::string::npos);
+  // The photo codecs are libpng and libjpeg, not OpenCV's (whose dependencies are 120
+  // libraries: GDAL, ICU, ...).
+  EXPECT_EQ(drawn.out.find("libopencv_imgcodecs"), std::string::npos);
+  EXPECT_EQ(drawn.out.find("libgdal"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "pics/overlay.png"));
   EXPECT_TRUE(fs::exists(dir / "pics/scene.glb"));
   // A missing module is an internal failure that says where it looked.

@@ -19,6 +19,7 @@
 
 #include "inference/infer.h"
 #include "render/gltf.h"
+#include "render/image_io.h"
 #include "render/lines.h"
 #include "render/overlay.h"
 #include "render/render.h"
@@ -444,6 +445,107 @@ TEST(Lines, DrawnOnlyWhereInitFoundAFrame) {
   cv::resize(photo, small, cv::Size(photo.cols / 2, photo.rows / 2));
   EXPECT_FALSE(render_lines(scene, small));
   EXPECT_FALSE(render_lines(scene, cv::Mat()));
+}
+
+// Photos read with libpng and libjpeg as OpenCV's codecs read them (cv::imread,
+// IMREAD_COLOR), pixel for pixel: the real JPEGs of ../shared, and PNGs of every kind
+// OpenCV writes (grey, BGR, BGRA, 16-bit), its BMPs (8-bit palette, 24, 32 bits), PGM
+// and PPM.
+TEST(ImageIo, ReadsPngBmpAndNetpbmAsOpenCvDoes) {
+  TempDir dir;
+  cv::Mat bgr(37, 53, CV_8UC3), grey(37, 53, CV_8UC1), bgra(37, 53, CV_8UC4), deep(37, 53, CV_16UC3);
+  cv::randu(bgr, 0, 256);
+  cv::randu(grey, 0, 256);
+  cv::randu(bgra, 0, 256);
+  cv::randu(deep, 0, 65536);
+  for (const auto& [name, img] :
+       {std::pair{"bgr.png", bgr}, {"grey.png", grey}, {"bgra.png", bgra}, {"deep.png", deep}, {"bgr.bmp", bgr},
+        {"grey.bmp", grey}, {"bgra.bmp", bgra}, {"bgr.ppm", bgr}, {"grey.pgm", grey}}) {
+    const std::string path = (dir.path / name).string();
+    ASSERT_TRUE(cv::imwrite(path, img));
+    const cv::Mat want = cv::imread(path, cv::IMREAD_COLOR);
+    const cv::Mat got = render::read_image_bgr(path);
+    ASSERT_EQ(got.type(), CV_8UC3) << name;
+    ASSERT_EQ(got.size(), want.size()) << name;
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << name;
+    int w = 0, h = 0;
+    ASSERT_TRUE(render::read_image_dimensions(path, &w, &h));
+    EXPECT_EQ(w, 53);
+    EXPECT_EQ(h, 37);
+  }
+  // Not an image, a truncated one, a missing file: empty, no exception.
+  std::ofstream(dir.path / "text.png") << "not a picture";
+  EXPECT_TRUE(render::read_image_bgr((dir.path / "text.png").string()).empty());
+  const std::string png = render::encode_png(bgr);
+  std::ofstream(dir.path / "cut.png", std::ios::binary) << png.substr(0, png.size() / 2);
+  EXPECT_TRUE(render::read_image_bgr((dir.path / "cut.png").string()).empty());
+  EXPECT_TRUE(render::read_image_bgr((dir.path / "none.jpg").string()).empty());
+  int w = 0, h = 0;
+  EXPECT_FALSE(render::read_image_dimensions((dir.path / "text.png").string(), &w, &h));
+}
+
+TEST(ImageIo, ReadsRealJpegsAsOpenCvDoes) {
+  HOLISTIC_REQUIRE_SHARED();
+  const fs::path data = testing::shared_dir() / "data";
+  std::vector<fs::path> photos = {data / "total3d-demo/1/img.jpg", data / "total3d-demo/2/img.jpg"};
+  for (const char* id : {"000001", "000002", "000003", "000004"})
+    photos.push_back(data / "sunrgbd-samples/image" / (std::string(id) + ".jpg"));
+  for (const fs::path& p : photos) {
+    const cv::Mat want = cv::imread(p.string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(want.empty()) << p;
+    const cv::Mat got = render::read_image_bgr(p.string());
+    ASSERT_EQ(got.size(), want.size()) << p;
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << p;
+    const cv::Mat raw = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+    int w = 0, h = 0;
+    ASSERT_TRUE(render::read_image_dimensions(p.string(), &w, &h)) << p;
+    EXPECT_EQ(w, raw.cols);
+    EXPECT_EQ(h, raw.rows);
+  }
+}
+
+// A JPEG's EXIF orientation turns it as OpenCV turns it, for each of the eight.
+TEST(ImageIo, AppliesExifOrientationAsOpenCvDoes) {
+  TempDir dir;
+  cv::Mat img(24, 40, CV_8UC3);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) img.at<cv::Vec3b>(y, x) = cv::Vec3b(6 * x, 10 * y, x < 20 ? 255 : 0);
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", img, jpeg));
+  for (int orientation = 1; orientation <= 8; ++orientation) {
+    // APP1 "Exif" with a little-endian TIFF block of one entry: 0x0112 = orientation.
+    const unsigned char app1[] = {0xFF, 0xE1, 0x00, 0x22, 'E', 'x', 'i', 'f', 0, 0, 'I', 'I', 0x2A, 0, 8, 0, 0, 0,
+                                  1, 0, 0x12, 0x01, 3, 0, 1, 0, 0, 0,
+                                  static_cast<unsigned char>(orientation), 0, 0, 0, 0, 0, 0, 0};
+    std::string bytes(reinterpret_cast<const char*>(jpeg.data()), 2);
+    bytes.append(reinterpret_cast<const char*>(app1), sizeof app1);
+    bytes.append(reinterpret_cast<const char*>(jpeg.data()) + 2, jpeg.size() - 2);
+    const std::string path = (dir.path / ("o" + std::to_string(orientation) + ".jpg")).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    const cv::Mat want = cv::imread(path, cv::IMREAD_COLOR);
+    const cv::Mat got = render::read_image_bgr(path);
+    ASSERT_EQ(got.size(), want.size()) << "orientation " << orientation;
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "orientation " << orientation;
+    EXPECT_EQ(got.cols, orientation >= 5 ? 24 : 40) << "orientation " << orientation;
+  }
+}
+
+// Written PNGs decode, with OpenCV's reader, to the pixels given.
+TEST(ImageIo, WrittenPngsReadBackExactly) {
+  TempDir dir;
+  cv::Mat bgr(31, 45, CV_8UC3), grey(31, 45, CV_8UC1), bgra(31, 45, CV_8UC4);
+  cv::randu(bgr, 0, 256);
+  cv::randu(grey, 0, 256);
+  cv::randu(bgra, 0, 256);
+  for (const cv::Mat& img : {bgr, grey, bgra}) {
+    const std::string path = (dir.path / "w.png").string();
+    std::ofstream(path, std::ios::binary) << render::encode_png(img);
+    const cv::Mat back = cv::imread(path, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(back.type(), img.type());
+    EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0.0) << img.channels() << " channels";
+  }
+  EXPECT_THROW(render::encode_png(cv::Mat()), std::runtime_error);
+  EXPECT_THROW(render::encode_png(cv::Mat(4, 4, CV_32FC1)), std::runtime_error);
 }
 
 TEST(Base64, MatchesRfc4648) {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "render/image_io.h"
 
 #include "image_module.h"
 #include "render/lines.h"
@@ -53,11 +53,7 @@ int render_to_folder(const char* request_json, char** out) {
 
 int image_size(const char* path, int* width, int* height) {
   try {
-    const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (img.empty()) return 0;
-    *width = img.cols;
-    *height = img.rows;
-    return 1;
+    return holistic::render::read_image_dimensions(path, width, height) ? 1 : 0;
   } catch (const std::exception&) {
     return 0;
   }
@@ -70,7 +66,7 @@ int line_segments(const char* path, double** xy, int* count, int* width, int* he
   *count = 0;
   try {
     // Read in colour, as render reads the photo it draws lines.png on.
-    const cv::Mat colour = cv::imread(path, cv::IMREAD_COLOR);
+    const cv::Mat colour = holistic::render::read_image_bgr(path);
     if (colour.empty()) return 0;
     *width = colour.cols;
     *height = colour.rows;

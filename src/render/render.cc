@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
+#include "render/image_io.h"
 
 #include "render/gltf.h"
 #include "render/lines.h"
@@ -80,7 +80,7 @@ RenderReport render_to_folder(const RenderRequest& req) {
   cv::Mat image;
   if (scene.image && !scene.image->path.empty()) {
     const std::string path = (doc_dir / scene.image->path).string();
-    image = cv::imread(path, cv::IMREAD_COLOR);
+    image = read_image_bgr(path);
     if (image.empty())
       report.warnings.push_back(path + ": cannot read the image named in /image/path; drawing on a blank canvas");
     else if (image.cols != scene.image->width || image.rows != scene.image->height)

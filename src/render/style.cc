@@ -6,7 +6,6 @@
 #include <utility>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "scene/skeleton.h"
@@ -232,14 +231,6 @@ void fill_translucent(cv::Mat& image, const std::vector<cv::Point>& polygon, con
   for (const cv::Point& p : polygon) shifted.emplace_back(p.x - box.x, p.y - box.y);
   cv::fillConvexPoly(layer, shifted, colour, cv::LINE_AA);
   cv::addWeighted(roi, 1.0 - alpha, layer, alpha, 0.0, roi);
-}
-
-std::string encode_png(const cv::Mat& image) {
-  std::vector<unsigned char> buf;
-  // Level 3: a quarter of the default's time for files a few percent larger.
-  if (image.empty() || !cv::imencode(".png", image, buf, {cv::IMWRITE_PNG_COMPRESSION, 3}))
-    throw std::runtime_error("cannot encode a PNG image");
-  return std::string(buf.begin(), buf.end());
 }
 
 }  // namespace holistic::render

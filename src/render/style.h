@@ -77,7 +77,5 @@ void blend_over(cv::Mat& image, const cv::Mat& layer, double alpha);
 // picture's.
 void fill_translucent(cv::Mat& image, const std::vector<cv::Point>& polygon, const cv::Scalar& colour, double alpha);
 
-// PNG bytes of an 8-bit BGR image; throws std::runtime_error when encoding fails.
-std::string encode_png(const cv::Mat& image);
 
 }  // namespace holistic::render
