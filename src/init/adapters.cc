@@ -201,7 +201,9 @@ bool read_image_size(const std::string& path, int* w, int* h, std::string* error
     }
   }
   if (image_size_fallback && image_size_fallback(path, w, h)) return true;
-  if (error) *error = "cannot read the image size (JPEG and PNG headers are understood)";
+  if (error)
+    *error = "cannot read the image size (JPEG and PNG are understood, and BMP, PGM and PPM where the image "
+             "module is; convert others to PNG or JPEG)";
   return false;
 }
 
