@@ -49,25 +49,44 @@ const CLI::Option* first_given(const std::vector<CLI::Option*>& options) {
   return nullptr;
 }
 
-// `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
-std::string per_scene_csv(const BenchResult& r);
+constexpr const char* kPerSceneHeader =
+    "scene,variant,iou2d,iou3d,depth_m,pose3d_m,pose2d_px,miss_rate,violation_m,collision_m3,"
+    "energy_result,energy_truth,iou2d_detected,iou3d_detected,depth_detected_m,objects_top_down\n";
 
-// Every route's per-scene rows, each line led by its route.
-std::string real_per_scene_csv(const RealBenchResult& r) {
-  std::string out;
-  for (const RealRoute& route : r.routes) {
-    std::istringstream lines(per_scene_csv(route.bench));
-    std::string line;
-    bool header = true;
-    while (std::getline(lines, line)) {
-      if (header && out.empty()) out += "route," + line + "\n";
-      else if (!header) out += route.name + "," + line + "\n";
-      header = false;
+// One CSV row per scene and variant of `r`, each led by `lead` (empty, or "route,").
+void per_scene_rows(const BenchResult& r, const std::string& lead, std::ostream& out) {
+  out.precision(6);
+  for (const SceneBench& s : r.scenes)
+    for (int v = 0; v < kNumVariants; ++v) {
+      const EvalSums& e = s.sums[v];
+      out << lead << s.name << ',' << variant_name(v);
+      for (const Mean* m : {&e.iou2d, &e.iou3d, &e.depth_m, &e.pose3d_m, &e.pose2d_px, &e.miss, &e.violation_m,
+                            &e.collision_m3})
+        out << ',' << m->value();
+      if (r.diagnosed && v != kInitialState) out << ',' << s.energy[v].result_total << ',' << s.energy[v].truth_total;
+      else out << ",,";
+      const EvalSums::ObjectMeans d = e.detected();
+      out << ',' << d.iou2d.value() << ',' << d.iou3d.value() << ',' << d.depth_m.value() << ','
+          << e.top_down_iou3d.n << '\n';
     }
-  }
-  return out;
 }
 
+std::string per_scene_csv(const BenchResult& r) {
+  std::ostringstream out;
+  out << kPerSceneHeader;
+  per_scene_rows(r, "", out);
+  return out.str();
+}
+
+// Every route's per-scene rows, each led by its route.
+std::string real_per_scene_csv(const RealBenchResult& r) {
+  std::ostringstream out;
+  out << "route," << kPerSceneHeader;
+  for (const RealRoute& route : r.routes) per_scene_rows(route.bench, route.name + ",", out);
+  return out.str();
+}
+
+// `holistic bench --real DIR`: the real-data benchmark (eval/real_bench.h).
 int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   RealBenchOptions o;
   o.data_dir = a.real;
@@ -161,27 +180,6 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
               << real_bench_tables(r);
   }
   return kExitOk;
-}
-
-std::string per_scene_csv(const BenchResult& r) {
-  std::ostringstream out;
-  out.precision(6);
-  out << "scene,variant,iou2d,iou3d,depth_m,pose3d_m,pose2d_px,miss_rate,violation_m,collision_m3,"
-         "energy_result,energy_truth,iou2d_detected,iou3d_detected,depth_detected_m,objects_top_down\n";
-  for (const SceneBench& s : r.scenes)
-    for (int v = 0; v < kNumVariants; ++v) {
-      const EvalSums& e = s.sums[v];
-      out << s.name << ',' << variant_name(v);
-      for (const Mean* m : {&e.iou2d, &e.iou3d, &e.depth_m, &e.pose3d_m, &e.pose2d_px, &e.miss, &e.violation_m,
-                            &e.collision_m3})
-        out << ',' << m->value();
-      if (r.diagnosed && v != kInitialState) out << ',' << s.energy[v].result_total << ',' << s.energy[v].truth_total;
-      else out << ",,";
-      const EvalSums::ObjectMeans d = e.detected();
-      out << ',' << d.iou2d.value() << ',' << d.iou3d.value() << ',' << d.depth_m.value() << ','
-          << e.top_down_iou3d.n << '\n';
-    }
-  return out.str();
 }
 
 int run_bench_command(const BenchArgs& a) {

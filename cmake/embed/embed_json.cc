@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   const std::string in = argv[1], out = argv[2], symbol = argv[3];
   std::vector<std::string> drop_top, drop_item;
   std::string items;
+  if ((argc - 4) % 2 != 0) {
+    std::cerr << "embed_json: " << argv[argc - 1] << " needs a value\n";
+    return 1;
+  }
   for (int i = 4; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--drop-top") drop_top = split(value);
