@@ -400,6 +400,28 @@ TEST(HoiPriors, TheBuiltInPriorsAreTheShippedFile) {
   EXPECT_EQ(HoiPriors::builtin().to_json_text(), HoiPriors::from_json_text(text).to_json_text());
 }
 
+// The stature entry: absent means the template's size; present, a ratio in [0.5, 1.5]
+// that sets the stature prior's mean (the prior term is 0 for a person of that size).
+TEST(HoiPriors, StatureEntrySetsThePriorsSize) {
+  const std::string actions = R"("actions": {"sit": {"key_joints": [0], "mean_m": [0, 0, 0],
+      "cov_m2": [[0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.01]]}})";
+  EXPECT_EQ(HoiPriors::from_json_text("{" + actions + "}").stature_ratio, 1.0);
+  const HoiPriors p = HoiPriors::from_json_text(R"({"stature": {"leg_and_trunk_ratio": 0.9}, )" + actions + "}");
+  EXPECT_EQ(p.stature_ratio, 0.9);
+  EXPECT_EQ(HoiPriors::from_json_text(p.to_json_text()).stature_ratio, 0.9);
+  for (const std::string bad : {R"({"stature": {"leg_and_trunk_ratio": 2.0}, )", R"({"stature": {}, )"}) {
+    try {
+      HoiPriors::from_json_text(bad + actions + "}");
+      ADD_FAILURE() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/stature/leg_and_trunk_ratio"), std::string::npos) << e.what();
+    }
+  }
+  // The shipped table's, measured on i3DB: its people are smaller than the template.
+  EXPECT_GT(HoiPriors::builtin().stature_ratio, 0.85);
+  EXPECT_LT(HoiPriors::builtin().stature_ratio, 1.0);
+}
+
 TEST(HoiPriors, SitPriorHeightIsTheBodysSeatDrop) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];
   EXPECT_NEAR(-sit.mean_m.z(), kSeatDropM, 0.005);

@@ -219,6 +219,7 @@ TEST(HumanInit, PinholeAnchorByHand) {
   EXPECT_NEAR(s.humans[0].keypoints.uv[kRightAnkle].y(), 715.0, 1e-9);
   HumanInitOptions o;
   o.detect_actions = false;
+  o.stature_ratio = 1.0;  // the person is the template itself
   const HumanInitReport rep = init_humans(&s, -1.5, o);
   ASSERT_EQ(rep.posed, 1);
   const HumanInitPerson& p = rep.people[0];

@@ -324,7 +324,7 @@ TEST(Synth, ModalBoxesBoundTheVisiblePartAndHiddenObjectsAreMissed) {
   EXPECT_GT(cut, detected / 20);         // furniture behind furniture, things behind people
   EXPECT_GT(cut_from_below, 5);          // a table's legs behind the chairs in front of it
   EXPECT_GT(hidden, 0);                  // a phone inside a fist, a cup behind a laptop
-  EXPECT_LT(hidden, detected / 5);
+  EXPECT_LT(hidden, detected / 4);  // 60 of 291 (people at i3DB's stature, 2026-12-24)
 }
 
 TEST(Synth, WrittenScenesReadBackAsTheyWereGenerated) {

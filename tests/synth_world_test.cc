@@ -56,7 +56,8 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& text) {
 TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
   // The published benchmark's scenes, pinned: the first 20 of seeds 1.. (gt, obs, init
   // of each) with the category table from SUN RGB-D and i3DB (2026-12-18) and the sit prior
-  // measured to the seat's place under the pelvis (2026-12-22). The default
+  // measured to the seat's place under the pelvis (2026-12-22), its people at the stature
+  // measured on i3DB's skeletons (2026-12-24). The default
   // world draws from the model's own tables, so this value changes, rightly, when
   // data/categories.json, data/hoi_priors.json or the pose library change: re-measure
   // docs/benchmark.md then and pin the new value. Nothing else may move it.
@@ -66,7 +67,7 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
     const SynthScene s = generate_scene(SynthOptions{}, i);
     h = fnv1a(fnv1a(fnv1a(h, s.truth_text), s.observations_text), s.initial_text);
   }
-  EXPECT_EQ(h, 0x84716266ceebd305ULL);
+  EXPECT_EQ(h, 0x9b359a1b23a84d7aULL);
   // A few values of scene_000001, to see what moved when the checksum does.
   const Scene t = generate_scene(SynthOptions{}, 0).truth;
   EXPECT_DOUBLE_EQ(t.layout->size.x(), 5.391152071344862);

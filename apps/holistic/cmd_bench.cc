@@ -341,8 +341,8 @@ Runner register_bench(CLI::App& app) {
                  "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
                  "inference, from 2D alone) or all (default)"));
   a->real_only.push_back(app.add_flag("--i3db-adult-scale", a->i3db_adult,
-               "With --real: scale each i3DB recording about the camera so its people have an adult's size "
-               "(its 3D is monocular; as recorded they measure 0.86 of a 1.75 m adult; docs/benchmark.md)"));
+               "With --real: scale each i3DB recording about the camera so its people have the stature prior's size "
+               "(its 3D is monocular; the prior is measured on i3DB's skeletons, so the factors are near 1; docs/benchmark.md)"));
   a->real_only.push_back(app.add_flag("--lines", a->lines,
                "With --real: init takes the camera's pitch and roll and the room's yaw from the photo's straight "
                "lines where there is a photo (SUN RGB-D, Total3D), as holistic init does by default"));

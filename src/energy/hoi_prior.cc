@@ -113,6 +113,15 @@ HoiPriors HoiPriors::from_json(const nlohmann::json& doc) {
   if (doc.contains("provenance") && doc["provenance"].is_string())
     out.provenance = doc["provenance"].get<std::string>();
   if (!doc.contains("actions") || !doc["actions"].is_object()) fail("/actions", "missing object");
+  if (doc.contains("stature")) {
+    const nlohmann::json& st = doc["stature"];
+    if (!st.is_object() || !st.contains("leg_and_trunk_ratio") || !st["leg_and_trunk_ratio"].is_number())
+      fail("/stature/leg_and_trunk_ratio", "missing number");
+    out.stature_ratio = st["leg_and_trunk_ratio"].get<double>();
+    // Wider than any adult population: outside it the table is wrong, not the people.
+    if (!(out.stature_ratio >= 0.5 && out.stature_ratio <= 1.5))
+      fail("/stature/leg_and_trunk_ratio", "must lie in [0.5, 1.5]");
+  }
   for (auto& [name, entry] : doc["actions"].items()) {
     const std::string path = "/actions/" + name;
     const auto action = parse_action(name);
@@ -155,6 +164,7 @@ HoiPriors HoiPriors::from_json(const nlohmann::json& doc) {
 std::string HoiPriors::to_json_text() const {
   nlohmann::json doc;
   doc["provenance"] = provenance;
+  if (stature_ratio != 1.0) doc["stature"] = {{"leg_and_trunk_ratio", stature_ratio}};
   nlohmann::json actions = nlohmann::json::object();
   for (int a = 0; a < kNumInteractions; ++a) {
     if (!present_[a]) continue;

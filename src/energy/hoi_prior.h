@@ -92,6 +92,12 @@ class HoiPriors {
   const HoiPrior& operator[](Action a) const { return priors_[a]; }
   HoiPrior& mutable_prior(Action a) { present_[a] = true; return priors_[a]; }
   std::string provenance;
+  // The people's size: the mean of the stature prior (energy/prior.h) and of the
+  // stature init assumes, as a person's leg and trunk length (scene/skeleton.h) over the
+  // pose library template's (kReferenceLegAndTrunkM). The table's "stature" entry
+  // ("leg_and_trunk_ratio"), measured on real skeletons by `holistic train priors`; 1
+  // (the template's size) for a table without one.
+  double stature_ratio = 1.0;
 
  private:
   std::array<HoiPrior, kNumInteractions> priors_{};

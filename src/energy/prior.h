@@ -7,8 +7,9 @@
 //            periodic in 90 degrees, as a box turned a quarter with its width and depth
 //            swapped is the same box;
 //   humans:  0.5 * ((stature - 1) / kHumanScaleStd)^2, stature = scale / reference_scale:
-//            the person's leg and trunk length over the reference adult's
-//            (HumanObservation::reference_scale, scene/skeleton.h);
+//            the person's leg and trunk length over the prior's (the template's
+//            times HoiPriors::stature_ratio, measured on real skeletons;
+//            HumanObservation::reference_scale, scene/skeleton.h);
 //   camera:  0.5 * ((height - kCameraHeightMeanM) / kCameraHeightStdM)^2 on the layout
 //            node, height = -floor z;
 //   walls:   0.5 * sum_walls ((offset - observed offset) / problem.layout_wall_std_m)^2

@@ -85,8 +85,8 @@ struct HumanObservation {
   Keypoints2 keypoints;                           // pixels, 17 joints, confidence 0 = missing
   std::array<double, kNumActions> actions{};      // probabilities
   PelvisEvidence pelvis_evidence;                 // the input pose as a measurement, if it is one
-  // The scale at which this person's local pose has the reference adult's size
-  // (kReferenceLegAndTrunkM over the local pose's leg and trunk length): the prior term
+  // The scale at which this person's local pose has the prior's size (HoiPriors::
+  // stature_ratio x kReferenceLegAndTrunkM over the local pose's leg and trunk length): the prior term
   // holds the person's stature, scale / reference_scale, near 1. A document keeps only
   // world joints (read back at scale 1, their size in the local offsets), so the stature
   // is measured from the bones: `run` and `init` then `infer` agree.

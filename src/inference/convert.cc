@@ -47,7 +47,7 @@ void set_category_priors(const Category& c, ObjectObservation* obs) {
   obs->seat_height_fraction = c.seat_height_fraction;
 }
 
-ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
+ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories, const HoiPriors& priors) {
   ConvertedScene out;
   Problem& P = out.problem;
   SceneState& S = out.state;
@@ -93,7 +93,7 @@ ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories) {
     for (const auto& [label, p] : h.actions)
       if (auto a = parse_action(label)) obs.actions[*a] = p;
     const double local_m = leg_and_trunk_length_m(h.pose->joint_local);
-    obs.reference_scale = local_m > 0.1 ? kReferenceLegAndTrunkM / local_m : 1.0;
+    obs.reference_scale = priors.stature_ratio * (local_m > 0.1 ? kReferenceLegAndTrunkM / local_m : 1.0);
     P.humans.push_back(obs);
     S.humans.push_back(HumanGeometry::from_pose(*h.pose));
   }

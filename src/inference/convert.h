@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "energy/hoi_prior.h"
 #include "energy/state.h"
 #include "inference/options.h"
 #include "scene/categories.h"
@@ -31,7 +32,9 @@ void set_category_priors(const Category& category, ObjectObservation* observatio
 
 // Builds the problem and the initial state. A missing layout becomes the smallest room
 // (with a 0.5 m margin) around the objects and people, its floor at their lowest point.
-ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories);
+// People's stature prior is centred on `priors.stature_ratio`.
+ConvertedScene to_problem(const Scene& scene, const CategoryTable& categories,
+                          const HoiPriors& priors = HoiPriors::builtin());
 
 // The input state as a measurement (energy/evidence.h): every object's box, every
 // person's pelvis and the camera (its height only when the scene has a layout), with

@@ -15,7 +15,7 @@ class Pipeline {
  public:
   Pipeline(const Scene& scene, const InferOptions& options)
       : options_(options), categories_(CategoryTable::builtin()), priors_(HoiPriors::builtin()),
-        converted_(to_problem(scene, categories_)),
+        converted_(to_problem(scene, categories_, priors_)),
         model_(options.weights, priors_, options.objects_2d_hull ? Object2dShape::kHull : Object2dShape::kRect),
         rng_(options.seed) {
     if (!options.use_physics) {

@@ -79,8 +79,11 @@ bool human_evidence(const SceneHuman& h, int index, const CameraInitOptions& o, 
   e->index = index;
   e->foot_px = foot;
   e->top_px = k.uv[top];
-  e->contact_height_m = ankle_h;
-  e->top_height_m = pelvis_h + t[top].z();
+  // The templates are an adult of 1.75 m; people are o.stature_ratio of it. A sitter's
+  // pelvis is held by the seat, which does not scale with the person.
+  const double r = o.stature_ratio;
+  e->contact_height_m = r * ankle_h;
+  e->top_height_m = (sitting ? pelvis_h : r * pelvis_h) + r * t[top].z();
   // Seats vary in height more than people do in stature.
   e->rel_std = sitting ? 1.5 * o.human_height_rel_std : o.human_height_rel_std;
   e->depth_ratio = 0.0;
@@ -268,6 +271,7 @@ bool CameraInitOptions::validate(std::string* error) const {
   if (!(min_floor_probability >= 0 && min_floor_probability <= 1))
     return fail("min_floor_probability must be in [0, 1]");
   if (!(robust_scale > 0)) return fail("robust_scale must be positive");
+  if (!(stature_ratio >= 0.5 && stature_ratio <= 1.5)) return fail("stature_ratio must lie in [0.5, 1.5]");
   if (!(min_object_height_rel_std > 0 && human_height_rel_std > 0))
     return fail("height spreads must be positive");
   if (!(min_box_height_px >= 0 && border_px >= 0)) return fail("pixel thresholds must be non-negative");

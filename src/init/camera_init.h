@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "energy/hoi_prior.h"
 #include "geometry/types.h"
 #include "scene/scene.h"
 
@@ -49,6 +50,9 @@ struct CameraInitOptions {
   // for typical objects; detections add a few pixels of their own.
   double min_object_height_rel_std = 0.12;
   double human_height_rel_std = 0.08;
+  // People's size as a scale of the pose library template (an adult of 1.75 m); by
+  // default the prior table's, measured on real skeletons (HoiPriors::stature_ratio).
+  double stature_ratio = HoiPriors::builtin().stature_ratio;
   double min_box_height_px = 8.0;  // smaller detections say little about height
   double border_px = 2.0;          // a box this close to an image side is cut by it
   bool use_objects = true;

@@ -28,6 +28,7 @@ bool HumanInitOptions::validate(std::string* error) const {
   if (!(ankle_height_m >= 0)) return fail("ankle_height_m must be non-negative");
   if (!(min_anchor_drop_m >= 0)) return fail("min_anchor_drop_m must be non-negative");
   if (!(stature_sigma_rel > 0)) return fail("stature_sigma_rel must be positive");
+  if (!(stature_ratio >= 0.5 && stature_ratio <= 1.5)) return fail("stature_ratio must lie in [0.5, 1.5]");
   if (!(min_scale > 0 && max_scale >= min_scale)) return fail("need 0 < min_scale <= max_scale");
   if (!(action_min_probability >= 0 && action_min_probability <= 1))
     return fail("action_min_probability must be in [0, 1]");
@@ -113,6 +114,7 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
   lift_opt.yaw_starts = opt.yaw_starts;
   const Camera& cam = scene->camera;
   constexpr double kMaxRangeM = 100.0;
+  const double stature = opt.stature_ratio;
 
   for (SceneHuman& h : scene->humans) {
     HumanInitPerson p;
@@ -186,11 +188,12 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
     if (best) {
       const Vec3& fitted = lift.world[best->joint];
       const double s_anchor = best_v3d.norm() / fitted.norm();
-      // Inverse-variance fusion in log depth: the anchor's against the stature prior's.
+      // Inverse-variance fusion in log depth: the anchor's against the stature prior's
+      // (the prior table's stature: the template's size times stature_ratio).
       const double wa = 1.0 / (best_rel * best_rel);
       const double wb = 1.0 / (opt.stature_sigma_rel * opt.stature_sigma_rel);
-      const double fused = std::exp(wa * std::log(s_anchor) / (wa + wb));
-      p.scale = std::clamp(fused, opt.min_scale, opt.max_scale);
+      const double fused = std::exp((wa * std::log(s_anchor) + wb * std::log(stature)) / (wa + wb));
+      p.scale = std::clamp(fused, stature * opt.min_scale, stature * opt.max_scale);
       p.anchor_scale = s_anchor;
       if (p.scale != fused) p.note = format("align scale %.3f clamped to %.3f", fused, p.scale);
       // Scaled about the camera, then shifted along with the anchor's observed ray.
@@ -199,7 +202,8 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
       p.anchor_joint = best->joint;
       p.anchor_height_m = best->height;
     } else {
-      p.scale = 1.0;
+      p.scale = stature;
+      for (Vec3& j : world) j *= stature;  // about the camera: the 2D fit stays
       p.note = "no anchor joint usable: depth from the template's bone lengths";
       report.warnings.push_back("human " + h.id + ": " + p.note);
     }

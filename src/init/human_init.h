@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "energy/hoi_prior.h"
 #include "scene/actions.h"
 #include "scene/scene.h"
 
@@ -49,7 +50,11 @@ struct HumanInitOptions {
   // Relative spread of stature (and so of the lift's depth from bone lengths), fused
   // with the anchor's depth by inverse variance.
   double stature_sigma_rel = 0.06;
-  // The align step's scale (stature / 1.75 m) is clamped to this range.
+  // People's size as a scale of the pose library template (an adult of 1.75 m): the
+  // stature prior's mean the anchor's depth is fused with. By default the prior table's,
+  // measured on real skeletons (energy/hoi_prior.h HoiPriors::stature_ratio).
+  double stature_ratio = HoiPriors::builtin().stature_ratio;
+  // The align step's scale (stature / 1.75 m) is clamped to this range times stature_ratio.
   double min_scale = 0.8, max_scale = 1.2;
   bool detect_actions = true;   // false: leave empty action maps empty
   // Detected actions below this probability are left out of the person's map.

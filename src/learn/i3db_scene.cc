@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "energy/hoi_prior.h"
 #include "geometry/polygon.h"
 #include "scene/categories.h"
 
@@ -161,7 +162,7 @@ double i3db_adult_scale(const I3dbSequence& seq, double max_disagreement_px) {
     if (f.has_gt && f.gt_2d_median_px <= max_disagreement_px) lengths.push_back(leg_and_trunk_length_m(f.gt_cam));
   if (lengths.empty()) return 1.0;
   std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  return kReferenceLegAndTrunkM / lengths[lengths.size() / 2];
+  return HoiPriors::builtin().stature_ratio * kReferenceLegAndTrunkM / lengths[lengths.size() / 2];
 }
 
 void scale_about_camera(double k, Scene* s) {

@@ -56,18 +56,19 @@ struct I3dbSceneOptions {
   // the pelvis, nearest first.
   double seat_margin_m = 0.25;
   // i3DB's 3D is monocular (iMapper fits LCR-Net's 3D poses), so its absolute scale is a
-  // choice: its people's legs and trunks measure 0.86-0.87 of a 1.75 m adult's, and over
-  // the floor fitted to their ankles its chairs stand 0.73 m and its couches 0.69-0.81 m
-  // high. true: each recording is scaled about the camera (which leaves every image as it
-  // is) so that its people's median leg and trunk length is the reference adult's
-  // (i3db_adult_scale). false (the default, the real-scenes issue's frames): as recorded.
+  // choice: its people's legs and trunks measure 0.91-0.94 of the pose library template's,
+  // and over the floor fitted to their ankles its chairs stand 0.73 m and its couches
+  // 0.69-0.81 m high. true: each recording is scaled about the camera (which leaves every
+  // image as it is) so that its people's median leg and trunk length is the stature
+  // prior's (i3db_adult_scale; the prior is measured on these recordings, so the factors
+  // are near 1). false (the default, the real-scenes issue's frames): as recorded.
   bool scale_to_adult = false;
   bool validate(std::string* error) const;
 };
 
 // The factor that gives a recording's people (the GT skeletons of its frames that agree
-// with the detection) the reference adult's median leg and trunk length
-// (scene/skeleton.h kReferenceLegAndTrunkM).
+// with the detection) the stature prior's median leg and trunk length
+// (HoiPriors::stature_ratio x scene/skeleton.h kReferenceLegAndTrunkM).
 double i3db_adult_scale(const I3dbSequence& sequence, double max_disagreement_px = 60.0);
 
 // The scene scaled by `factor` about the camera (every position and size; angles and the

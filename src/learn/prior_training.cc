@@ -13,6 +13,7 @@
 #include "learn/sha256.h"
 #include "learn/support_prior.h"
 #include "scene/categories.h"
+#include "scene/skeleton.h"
 
 namespace holistic {
 namespace {
@@ -166,6 +167,7 @@ PriorTrainingResult train_priors(const PriorTrainingOptions& o) {
     out.recordings.push_back(recordings.back().name);
   }
   out.sit = measure_sitting(recordings, o.sit);
+  out.stature = measure_stature(recordings, o.sit.max_disagreement_px);
   if (out.sit.frames.empty()) throw std::runtime_error((data / "i3db").string() + ": no settled sitting frame over a seat");
 
   // Hand-set seat heights for seat categories i3DB has no furniture of.
@@ -271,6 +273,23 @@ PriorTrainingResult train_priors(const PriorTrainingOptions& o) {
   hp << ") by holistic train priors. sit_at, read, call, hold, use_laptop: hand-set (holistic 0.1, typical furniture "
         "heights and the skeleton's reach); ../shared/data has no real 3D data of them.";
   h["provenance"] = hp.str();
+  {
+    ojson st, prov, per = ojson::object(), frames = ojson::object();
+    st["leg_and_trunk_ratio"] = out.stature.ratio;
+    for (const auto& [r, v] : out.stature.median_ratio) per[r] = round_to(v, 3);
+    for (const auto& [r, n] : out.stature.frames) frames[r] = n;
+    prov["method"] = "measured on i3DB's GT skeletons (holistic train priors, learn/stature_prior.h): per recording "
+                     "the median leg and trunk length (both hips, thighs and shins, pelvis to thorax) over the frames "
+                     "whose GT agrees with the detection (within " + fixed_text(o.sit.max_disagreement_px, 0) +
+                     " px), over the pose library template's (" + fixed_text(kReferenceLegAndTrunkM, 3) +
+                     " m for an adult of 1.75 m); the ratio is the mean over recordings";
+    prov["median_per_recording"] = per;
+    prov["frames_per_recording"] = frames;
+    prov["spread"] = "the stature prior's spread (energy/prior.h kHumanScaleStd, 0.07) is hand-set: two recordings "
+                     "of one person each cannot measure how people vary";
+    st["provenance"] = prov;
+    h["stature"] = st;
+  }
   ojson actions = ojson::object();
   if (!hoi["actions"].contains("sit")) throw std::runtime_error(hoi_path.string() + ": /actions/sit: missing");
   for (const auto& [name, entry] : hoi["actions"].items()) {

@@ -4,8 +4,9 @@
 //     from i3DB's furniture), support_prior (learn/support_prior.h, from
 //     ../shared/data/priors/support_relation.json); every other field (names, aliases,
 //     flags, interactions, notes) is hand-written and kept as it is.
-//   data/hoi_priors.json: the sit entry's mean and covariance from i3DB's sitting frames;
-//     the other actions have no real 3D data here and keep their hand-set figures.
+//   data/hoi_priors.json: the sit entry's mean and covariance from i3DB's sitting frames,
+//     the people's stature from i3DB's skeletons (learn/stature_prior.h); the other
+//     actions have no real 3D data here and keep their hand-set figures.
 // The same inputs give the same bytes (no dates, fixed order, rounded figures).
 #pragma once
 
@@ -16,6 +17,7 @@
 
 #include "learn/sit_prior.h"
 #include "learn/size_prior.h"
+#include "learn/stature_prior.h"
 
 namespace holistic {
 
@@ -41,6 +43,7 @@ struct PriorTrainingResult {
   std::string hoi_priors_text;   // data/hoi_priors.json
   SizePriors sizes;
   SitMeasurement sit;
+  StatureMeasurement stature;
   std::vector<std::string> recordings;
 };
 

@@ -32,6 +32,9 @@ SceneObject make_object(const std::string& id, const std::string& label, const V
   return o;
 }
 
+// A stander's pelvis above the floor at the model's stature.
+double standing_pelvis_m() { return HoiPriors::builtin().stature_ratio * kStandingPelvisHeightM; }
+
 // Places a box so that its bottom rests at z.
 void rest_on(SceneObject* o, double z) { o->box3d->center.z() = z + 0.5 * o->box3d->size.z(); }
 
@@ -41,6 +44,7 @@ SceneHuman make_human(const std::string& id, bool sitting, Action hands, const V
   h.id = id;
   HumanPose p;
   p.joint_local = pose_template(sitting, hands);
+  p.scale = HoiPriors::builtin().stature_ratio;  // the model's own people
   p.pelvis_in_world = pelvis;
   p.yaw = yaw;
   h.pose = p;
@@ -101,7 +105,7 @@ Scene make_office_scene(const OfficeSceneOptions& opt) {
   }
   if (opt.with_standing_person) {
     SceneHuman stander = make_human("h2", false, kCall,
-                                    Vec3(1.3, 3.8, floor + kStandingPelvisHeightM), -M_PI / 2 - 0.3,
+                                    Vec3(1.3, 3.8, floor + standing_pelvis_m()), -M_PI / 2 - 0.3,
                                     {{"stand", 0.9}, {"call", 0.85}});
     const Joints3 js = stander.pose->joints_in_world();
     const Vec3 head = 0.5 * (js[kNeck] + js[kHeadTop]);
@@ -173,7 +177,7 @@ Scene make_random_scene(int num_objects, int num_humans, std::uint64_t seed) {
     } else {
       const Vec3 c = next_cell < static_cast<int>(cells.size()) ? cell_center(cells[next_cell++])
                                                                : Vec3(rng.uniform(-1, 1), 1.0, 0);
-      s.humans.push_back(make_human(hid, false, kStand, Vec3(c.x(), c.y(), floor + kStandingPelvisHeightM),
+      s.humans.push_back(make_human(hid, false, kStand, Vec3(c.x(), c.y(), floor + standing_pelvis_m()),
                                     rng.uniform(-M_PI, M_PI), {{"stand", 0.9}}));
       s.support.push_back({hid, "floor"});
     }

@@ -216,7 +216,8 @@ bool RoomBuilder::add_person(int k) {
   double seat_surface = 0, pelvis_above_seat = kSeatDropM;
   if (!shifted) {
     pose.joint_local = local_pose(act, rng_);
-    pose.scale = 1.0 + 0.05 * clipped_normal(rng_);
+    // The model's own stature (the prior table's), as this world's sizes are its own.
+    pose.scale = priors.stature_ratio * (1.0 + 0.05 * clipped_normal(rng_));
     if (sitting) seat_surface = seat_height(scene_.objects[seat]);
   } else {
     // The shifted world's people (world.h): a stature of their own, the seat's real
