@@ -104,11 +104,11 @@ TEST(RealBench, AdultScaledI3dbPeopleImproveAndLandAtTheirDepth) {
   EXPECT_LT(std::abs(o[kFullModel].iou3d - o[kInitialState].iou3d), 0.01);
 }
 
-// From a perturbed start the interactions help objects and people alike (3D IoU 0.410
-// against 0.405 without, depth 0.237 against 0.253 m, pose 0.242 against 0.270 m). With an
-// adult's stature prior (before 2026-12-24) they helped the people only, the objects
-// being better without them (0.416 against 0.406).
-TEST(RealBench, PerturbedInteractionsHelp) {
+// Noise seed 1 from a perturbed start: the full model ahead of w/o HOI (3D IoU 0.410
+// against 0.405, depth 0.237 against 0.253 m, pose 0.242 against 0.270 m). A pin of this
+// seed, not a claim: over six seeds w/o HOI leads 3D IoU in five (docs/benchmark.md). With
+// an adult's stature prior (before 2026-12-24) w/o HOI led at this seed (0.416 / 0.406).
+TEST(RealBench, PerturbedSeedOneFullAheadOfWithoutHoi) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed"), "all");
   EXPECT_GT(all[kFullModel].iou3d, all[kWithoutHoi].iou3d);
