@@ -156,13 +156,20 @@ std::vector<I3dbObject> i3db_objects(const std::vector<I3dbPart>& parts, const I
   return out;
 }
 
-double i3db_adult_scale(const I3dbSequence& seq, double max_disagreement_px) {
+double i3db_median_leg_and_trunk_m(const I3dbSequence& seq, double max_disagreement_px, int* frames) {
   std::vector<double> lengths;
   for (const I3dbFrame& f : seq.frames)
     if (f.has_gt && f.gt_2d_median_px <= max_disagreement_px) lengths.push_back(leg_and_trunk_length_m(f.gt_cam));
-  if (lengths.empty()) return 1.0;
+  if (frames) *frames = static_cast<int>(lengths.size());
+  if (lengths.empty()) return 0.0;
   std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-  return HoiPriors::builtin().stature_ratio * kReferenceLegAndTrunkM / lengths[lengths.size() / 2];
+  return lengths[lengths.size() / 2];
+}
+
+double i3db_adult_scale(const I3dbSequence& seq, double max_disagreement_px) {
+  const double median = i3db_median_leg_and_trunk_m(seq, max_disagreement_px);
+  if (median == 0.0) return 1.0;
+  return HoiPriors::builtin().stature_ratio * kReferenceLegAndTrunkM / median;
 }
 
 void scale_about_camera(double k, Scene* s) {

@@ -71,6 +71,12 @@ struct I3dbSceneOptions {
 // (HoiPriors::stature_ratio x scene/skeleton.h kReferenceLegAndTrunkM).
 double i3db_adult_scale(const I3dbSequence& sequence, double max_disagreement_px = 60.0);
 
+// The median leg and trunk length (m, scene/skeleton.h) of a recording's GT skeletons
+// over the frames that agree with the detection; 0 when none does. `frames`, if given,
+// receives how many were measured.
+double i3db_median_leg_and_trunk_m(const I3dbSequence& sequence, double max_disagreement_px = 60.0,
+                                   int* frames = nullptr);
+
 // The scene scaled by `factor` about the camera (every position and size; angles and the
 // image stay), e.g. a monocular dataset's arbitrary scale set to another.
 void scale_about_camera(double factor, Scene* scene);

@@ -12,16 +12,13 @@ StatureMeasurement measure_stature(const std::vector<I3dbRecording>& recordings,
   StatureMeasurement m;
   double sum = 0;
   for (const I3dbRecording& r : recordings) {
-    std::vector<double> ratios;
-    for (const I3dbFrame& f : r.sequence.frames)
-      if (f.has_gt && f.gt_2d_median_px <= max_disagreement_px)
-        ratios.push_back(leg_and_trunk_length_m(f.gt_cam) / kReferenceLegAndTrunkM);
-    if (ratios.empty()) continue;
-    const size_t mid = ratios.size() / 2;
-    std::nth_element(ratios.begin(), ratios.begin() + mid, ratios.end());
-    m.median_ratio[r.name] = ratios[mid];
-    m.frames[r.name] = static_cast<int>(ratios.size());
-    sum += ratios[mid];
+    int frames = 0;
+    const double median_m = i3db_median_leg_and_trunk_m(r.sequence, max_disagreement_px, &frames);
+    if (frames == 0) continue;
+    const double ratio = median_m / kReferenceLegAndTrunkM;
+    m.median_ratio[r.name] = ratio;
+    m.frames[r.name] = frames;
+    sum += ratio;
   }
   if (m.median_ratio.empty()) throw std::runtime_error("i3DB: no GT skeleton agrees with its detection");
   m.ratio = std::round(1000.0 * sum / m.median_ratio.size()) / 1000.0;
