@@ -140,6 +140,54 @@ TEST(CameraInit, PriorWithoutEvidenceAndGivenRotationKept) {
   EXPECT_NE(why.find("pitch"), std::string::npos);
 }
 
+// Objects of one category share their weight (same_category_correlation): at rho = 1 a
+// detection repeated four times says what it says once, at rho = 0 four times as much.
+TEST(CameraInit, ObjectsOfOneCategoryWeighAsOneModel) {
+  const Scene office = observations_of(make_office_scene());
+  const int chair = office.find_object("chair2");
+  ASSERT_GE(chair, 0);
+  Scene once = office;
+  once.humans.clear();
+  once.objects = {office.objects[chair]};
+  Scene four = once;
+  for (int k = 1; k < 4; ++k) {
+    four.objects.push_back(office.objects[chair]);
+    four.objects.back().id += "_" + std::to_string(k);
+  }
+  CameraInitOptions o;
+  o.refine_with_objects = false;
+  ASSERT_DOUBLE_EQ(o.same_category_correlation, 1.0);  // the default
+  const std::vector<HeightEvidence> e1 = collect_height_evidence(once, o), e4 = collect_height_evidence(four, o);
+  ASSERT_EQ(e1.size(), 1u);
+  ASSERT_EQ(e4.size(), 4u);
+  for (const HeightEvidence& e : e4) EXPECT_DOUBLE_EQ(e.weight, e1[0].weight / 4.0);
+  const CameraEstimate c1 = estimate_camera(once, o), c4 = estimate_camera(four, o);
+  EXPECT_NEAR(c4.height_m, c1.height_m, 1e-9);
+  EXPECT_NEAR(c4.pitch_rad, c1.pitch_rad, 1e-9);
+  // Independent: each keeps its own weight, and four outweigh the priors more.
+  o.same_category_correlation = 0.0;
+  for (const HeightEvidence& e : collect_height_evidence(four, o)) EXPECT_DOUBLE_EQ(e.weight, e1[0].weight);
+  o.same_category_correlation = 0.5;  // 1 / (1 + 3 * 0.5)
+  for (const HeightEvidence& e : collect_height_evidence(four, o)) EXPECT_DOUBLE_EQ(e.weight, e1[0].weight / 2.5);
+  // Other categories keep theirs.
+  Scene mixed = four;
+  const int desk = office.find_object("desk1");
+  ASSERT_GE(desk, 0);
+  mixed.objects.push_back(office.objects[desk]);
+  const std::vector<HeightEvidence> em = collect_height_evidence(mixed, CameraInitOptions{});
+  Scene desk_alone = once;
+  desk_alone.objects = {office.objects[desk]};
+  const std::vector<HeightEvidence> ed = collect_height_evidence(desk_alone, CameraInitOptions{});
+  ASSERT_EQ(ed.size(), 1u);
+  ASSERT_EQ(em.size(), 5u);
+  EXPECT_DOUBLE_EQ(em.back().weight, ed[0].weight);
+  EXPECT_DOUBLE_EQ(em.front().weight, e1[0].weight / 4.0);
+  std::string why;
+  o.same_category_correlation = 1.5;
+  EXPECT_FALSE(o.validate(&why));
+  EXPECT_NE(why.find("same_category_correlation"), std::string::npos);
+}
+
 TEST(ObjectInit, FitsADetectionAtTheTrueCamera) {
   const Scene t = make_office_scene();
   const SceneObject& chair = t.objects[t.find_object("chair2")];
@@ -198,15 +246,23 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
     p->t_start = 0.003;
     p->t_end = 0.001;
   }
+  // The chain's figures over three inference seeds: on ten scenes one seed's 3D IoU
+  // swings by about 0.01 (seeds 1-5 at 2026-12-25: 0.368-0.394), more than the margin.
+  constexpr int kSeeds = 3;
   for (int k = 0; k < kScenes; ++k) {
     const Scene t = synthetic(k);
     const Scene obs = observations_of(t);
-    const RunResult run = init_and_infer(obs, variant(), InferOptions{});
-    const RunResult run_cold = init_and_infer(obs, variant(), cold);
-    init_sum.add(table1(run.initial, t));
-    run_sum.add(table1(run.scene, t));
-    cold_sum.add(table1(run_cold.scene, t));
-    ms += run.init.milliseconds;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      InferOptions io;
+      io.seed = seed;
+      const RunResult run = init_and_infer(obs, variant(), io);
+      run_sum.add(table1(run.scene, t));
+      if (seed == 1) {
+        init_sum.add(table1(run.initial, t));
+        ms += run.init.milliseconds;
+      }
+    }
+    cold_sum.add(table1(init_and_infer(obs, variant(), cold).scene, t));
   }
   const Table1 a = init_sum.mean(), b = run_sum.mean(), c = cold_sum.mean();
   std::printf("[Table 1, %d synthetic scenes, observations only]  2D IoU   3D IoU   depth (m)\n", kScenes);
@@ -223,7 +279,10 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   // prior measured from the bones it ended above (0.377 vs 0.371, 2026-12-18). With the
   // people at the stature measured on i3DB (2026-12-24) both are 0.370 and the depth
   // 0.1712 m after init, 0.1714 after run: run keeps init's fit, which the 200 noisy
-  // scenes of the next test improve on.
+  // scenes of the next test improve on. With the camera weighing a category's objects as
+  // one model (CameraInitOptions::same_category_correlation, 2026-12-25; these rooms'
+  // objects of a category are all of its mean size) init reaches 0.379 and 0.158 m, run
+  // over three seeds 0.383 and 0.153 m.
   EXPECT_GT(b.iou3d, a.iou3d - 0.005);
   EXPECT_LT(b.depth, a.depth + 0.005);
 }

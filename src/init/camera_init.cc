@@ -92,11 +92,15 @@ bool human_evidence(const SceneHuman& h, int index, const CameraInitOptions& o, 
   return true;
 }
 
+int category_of(const SceneObject& obj) {
+  return obj.category >= 0 ? obj.category : CategoryTable::builtin().find(obj.label);
+}
+
 bool object_evidence(const SceneObject& obj, int index, int image_w, int image_h,
                      const CameraInitOptions& o, HeightEvidence* e) {
   if (!obj.bbox2d) return false;
   const CategoryTable& table = CategoryTable::builtin();
-  const int cat = obj.category >= 0 ? obj.category : table.find(obj.label);
+  const int cat = category_of(obj);
   if (cat == table.unknown_index()) return false;  // a generic prior says nothing
   const Category& c = table[cat];
   const double p_floor = table.support_probability(cat, "floor");
@@ -165,6 +169,15 @@ double unit_height(const HeightEvidence& e, const Mat3& K, const Mat3& R) {
 }
 
 double cauchy(double e, double c) { return 0.5 * c * c * std::log1p((e * e) / (c * c)); }
+
+void share_category_weights(const std::vector<int>& category, double rho, std::vector<double*>* weights) {
+  if (rho == 0.0) return;
+  for (size_t i = 0; i < category.size(); ++i) {
+    if (category[i] < 0) continue;
+    const auto n = std::count(category.begin(), category.end(), category[i]);
+    *(*weights)[i] /= 1.0 + static_cast<double>(n - 1) * rho;
+  }
+}
 
 double height_residual(const HeightEvidence& e, double z, double h) {
   if (!std::isfinite(z)) return NAN;
@@ -271,6 +284,8 @@ bool CameraInitOptions::validate(std::string* error) const {
   if (!(min_floor_probability >= 0 && min_floor_probability <= 1))
     return fail("min_floor_probability must be in [0, 1]");
   if (!(robust_scale > 0)) return fail("robust_scale must be positive");
+  if (!(same_category_correlation >= 0 && same_category_correlation <= 1))
+    return fail("same_category_correlation must lie in [0, 1]");
   if (!(stature_ratio >= 0.5 && stature_ratio <= 1.5)) return fail("stature_ratio must lie in [0.5, 1.5]");
   if (!(min_object_height_rel_std > 0 && human_height_rel_std > 0))
     return fail("height spreads must be positive");
@@ -293,6 +308,13 @@ std::vector<HeightEvidence> collect_height_evidence(const Scene& scene, const Ca
   if (o.use_humans)
     for (size_t j = 0; j < scene.humans.size(); ++j)
       if (human_evidence(scene.humans[j], static_cast<int>(j), o, &e)) out.push_back(e);
+  std::vector<int> category;
+  std::vector<double*> weights;
+  for (HeightEvidence& x : out) {
+    category.push_back(x.human ? -1 : category_of(scene.objects[x.index]));
+    weights.push_back(&x.weight);
+  }
+  camera_detail::share_category_weights(category, o.same_category_correlation, &weights);
   return out;
 }
 

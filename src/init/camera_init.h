@@ -50,6 +50,12 @@ struct CameraInitOptions {
   // for typical objects; detections add a few pixels of their own.
   double min_object_height_rel_std = 0.12;
   double human_height_rel_std = 0.08;
+  // Correlation of the size errors of objects of one category in one image: a room's
+  // chairs or shelves are often one model, so that four of them say about as much about
+  // the camera as one, not four times as much (i3DB's Scene13: four shelves 2.04-2.06 m
+  // high and three of its four chairs 0.73-0.76 m, against the table's 1.2 and 0.86 m).
+  // The n objects of a category weigh n / (1 + (n - 1) rho) together; 0: independent.
+  double same_category_correlation = 1.0;
   // People's size as a scale of the pose library template (an adult of 1.75 m); by
   // default the prior table's, measured on real skeletons (HoiPriors::stature_ratio).
   double stature_ratio = HoiPriors::builtin().stature_ratio;

@@ -80,6 +80,7 @@ CameraEstimate refine_camera(const Scene& scene, const CameraEstimate& first,
   if (!o.refine_with_objects || first.source != "estimated") return first;
   const CategoryTable& table = CategoryTable::builtin();
   std::vector<FloorItem> items;
+  std::vector<int> categories;
   for (int i : floor_objects) {
     if (i < 0 || i >= static_cast<int>(scene.objects.size())) continue;
     const SceneObject& obj = scene.objects[i];
@@ -90,8 +91,12 @@ CameraEstimate refine_camera(const Scene& scene, const CameraEstimate& first,
     const double p_floor = table.support_probability(cat, "floor");
     if (c.small || p_floor < o.min_floor_probability) continue;
     items.push_back({*obj.bbox2d, c.size_mean_m, c.size_std_m, *obj.box3d, obj.score * p_floor});
+    categories.push_back(cat);
   }
   if (items.empty()) return first;
+  std::vector<double*> weights;
+  for (FloorItem& it : items) weights.push_back(&it.weight);
+  camera_detail::share_category_weights(categories, o.same_category_correlation, &weights);
   std::vector<HeightEvidence> people;
   for (const HeightEvidence& e : first.evidence)
     if (e.human) people.push_back(e);
