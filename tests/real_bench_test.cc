@@ -123,23 +123,27 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   const auto& all = group(route("observations"), "all");
   const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
   // With the stature prior measured on real skeletons run gains object 3D IoU from 2D
-  // alone (0.219 -> 0.229; with an adult's, a tie: 0.207 -> 0.209).
+  // alone (0.224 -> 0.233; with an adult's, a tie: 0.207 -> 0.209).
   EXPECT_GT(run.iou3d, init.iou3d + 0.005);
-  EXPECT_LE(run.depth_m, init.depth_m);     // 0.430 -> 0.426 m
-  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.435 -> 0.332 m
-  EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.2 px
-  EXPECT_LT(run.pitch_err_deg, 3.0);             // 2.43
-  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.14
+  EXPECT_LE(run.depth_m, init.depth_m);     // 0.432 -> 0.428 m
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.295 m
+  EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.1 px
+  EXPECT_LT(run.pitch_err_deg, 3.0);             // 2.00
+  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.59
   EXPECT_GT(init.iou3d, 0.19);  // the camera init (robust scale 1 spread): 0.157 before
+  // A category's objects weigh as one model in the camera (2026-12-25): height error
+  // 0.160 m, 0.192 with each object counted on its own.
+  EXPECT_LT(init.camera_height_err_m, 0.18);
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
-  // Known shortfalls, strict: run gives up 1.6 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.891); people stand +0.109 m too far (init +0.298; +0.399 with an adult's
-  // stature prior), as the camera is placed 0.16 m too high: i3DB's furniture stands 0.87
-  // of SUN RGB-D's heights over the floor its walkers give (docs/benchmark.md).
+  // Known shortfalls, strict: run gives up 1.7 points of 2D IoU to the priors and physics
+  // (0.907 -> 0.890); people stand +0.088 m too far at this seed (+0.192 over six; init
+  // +0.271; +0.109 with each object counted on its own in the camera, +0.399 with an
+  // adult's stature prior), as the camera is placed 0.13 m too high: i3DB's furniture
+  // stands 0.87 of SUN RGB-D's heights over the floor its walkers give (docs/benchmark.md).
   EXPECT_LT(run.iou2d, init.iou2d) << "run now keeps the 2D fit: flip";
-  EXPECT_LT(run.root_depth_bias_m, 0.15);
+  EXPECT_LT(run.root_depth_bias_m, 0.12);
   EXPECT_GT(run.root_depth_bias_m, 0.05) << "the people's depth bias is gone: make it strict";
 }
 
