@@ -162,4 +162,37 @@ TEST(RealBench, Total3dPhotosArePlausible) {
 }
 
 }  // namespace
+// Several noise seeds (RealBenchOptions::noise_seeds) report the mean over every (scene,
+// seed): the mean of the runs at each seed, as each holds the same scenes.
+TEST(RealBench, NoiseSeedsAverageTheRunsOfEachSeed) {
+  HOLISTIC_REQUIRE_SHARED();
+  RealBenchOptions o;
+  o.data_dir = testing::shared_dir() / "data";
+  o.threads = 2;
+  o.observations = o.total3d = false;
+  o.i3db.frames_per_recording = 3;
+  o.seed = 7;
+  const RealBenchResult one = run_real_bench(o);
+  o.seed = 107;
+  const RealBenchResult two = run_real_bench(o);
+  o.seed = 7;
+  o.noise_seeds = 2;
+  const RealBenchResult both = run_real_bench(o);
+  const RealRoute &a = route("perturbed", one), &b = route("perturbed", two), &m = route("perturbed", both);
+  ASSERT_EQ(m.bench.scenes.size(), a.bench.scenes.size() + b.bench.scenes.size());
+  EXPECT_EQ(m.bench.scenes.front().name, a.bench.scenes.front().name + "@7");
+  EXPECT_EQ(m.bench.scenes.back().name, b.bench.scenes.back().name + "@107");
+  for (const std::string g : {"i3db/Scene13", "all"})
+    for (int v = 0; v < kNumVariants; ++v) {
+      const RealMetrics &x = group(a, g)[v], &y = group(b, g)[v], &z = group(m, g)[v];
+      EXPECT_EQ(z.scenes, x.scenes + y.scenes);
+      EXPECT_NEAR(z.iou3d, 0.5 * (x.iou3d + y.iou3d), 1e-12) << g << " " << v;
+      EXPECT_NEAR(z.depth_m, 0.5 * (x.depth_m + y.depth_m), 1e-12) << g << " " << v;
+      EXPECT_NEAR(z.pose3d_m, 0.5 * (x.pose3d_m + y.pose3d_m), 1e-12) << g << " " << v;
+    }
+  std::string why;
+  o.noise_seeds = 0;
+  EXPECT_FALSE(o.validate(&why));
+}
+
 }  // namespace holistic

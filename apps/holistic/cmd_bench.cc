@@ -33,6 +33,7 @@ struct BenchArgs {
   bool modal = false;
   std::string real;          // --real DIR: the real-data benchmark on DIR (../shared/data)
   int frames = 12;           // i3DB frames per recording
+  int seeds = 1;             // noise seeds of the real benchmark
   std::string route = "all"; // perturbed | observations | all
   bool camera_given = false;
   bool i3db_adult = false;
@@ -93,6 +94,7 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
   o.infer = base.infer;
   o.threads = base.threads;
   o.seed = a.seed;
+  o.noise_seeds = a.seeds;
   o.i3db.frames_per_recording = a.frames;
   o.diagnose = a.diagnose;
   o.keep_scenes = !a.save.empty();
@@ -170,12 +172,16 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
     nlohmann::json j = real_bench_json(r);
     j["data"] = a.real;
     j["seed"] = a.seed;
+    j["noise_seeds"] = a.seeds;
     j["frames_per_recording"] = a.frames;
     j["lines"] = a.lines;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "Real data from " << a.real << " (i3DB: " << a.frames
-              << " frames per recording; noise seed " << a.seed
+              << " frames per recording; "
+              << (a.seeds > 1 ? "means over noise seeds " + std::to_string(a.seed) + ", " + std::to_string(a.seed + 100) +
+                                    ", ..., " + std::to_string(a.seed + 100 * (a.seeds - 1))
+                              : "noise seed " + std::to_string(a.seed))
               << (a.lines ? "; init takes the camera from the photos' lines" : "") << ")\n\n"
               << real_bench_tables(r);
   }
@@ -337,6 +343,10 @@ Runner register_bench(CLI::App& app) {
                  "The real-data benchmark on DIR (../shared/data: i3db/, sunrgbd-samples/, total3d-demo/) "
                  "instead of synthetic scenes; see docs/benchmark.md, \"Real data\"");
   a->real_only.push_back(app.add_option("--frames", a->frames, "With --real: i3DB frames per recording, evenly spread (default 12; 0: all)"));
+  a->real_only.push_back(app.add_option("--seeds", a->seeds,
+                 "With --real: run at N noise seeds (--seed, --seed + 100, ...) and report the means over all "
+                 "of them (default 1); one seed's 28 scenes can flatter a variant by a few hundredths")
+                 ->check(CLI::Range(1, 100)));
   a->real_only.push_back(app.add_option("--route", a->route,
                  "With --real: perturbed (infer from a perturbed truth), observations (init, then run's "
                  "inference, from 2D alone) or all (default)"));

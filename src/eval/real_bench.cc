@@ -25,6 +25,8 @@ struct SceneMean {
   double value() const { return n > 0 ? sum / n : NAN; }
 };
 
+void summarise_route(RealRoute* route);
+
 RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
                     const std::function<Scene(const RealCase&, int)>& start, const InferOptions& infer,
                     const RealBenchOptions& options,
@@ -47,11 +49,31 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
       [&](int done, int total) {
         if (progress) progress(name, done, total);
       });
+  summarise_route(&route);
+  return route;
+}
+
+// Appends `more` (the same route at another noise seed) to `route`; summarise again after.
+void append_route(RealRoute* route, RealRoute&& more) {
+  for (const std::string& g : more.groups)
+    if (std::find(route->groups.begin(), route->groups.end(), g) == route->groups.end()) route->groups.push_back(g);
+  route->case_group.insert(route->case_group.end(), more.case_group.begin(), more.case_group.end());
+  for (int v = 0; v < kNumVariants; ++v) route->bench.total[v].merge(more.bench.total[v]);
+  for (SceneBench& sb : more.bench.scenes) route->bench.scenes.push_back(std::move(sb));
+  route->bench.seconds += more.bench.seconds;
+}
+
+// A route's metrics (per group, then all) and energy gaps from its scenes.
+void summarise_route(RealRoute* route_ptr) {
+  RealRoute& route = *route_ptr;
+  const size_t num_cases = route.case_group.size();
+  route.metrics.clear();
+  route.energy_gap.clear();
   for (size_t g = 0; g <= route.groups.size(); ++g) {
     std::array<RealMetrics, kNumVariants> m;
     for (int v = 0; v < kNumVariants; ++v) {
       std::vector<const EvalSums*> scenes;
-      for (size_t k = 0; k < cases.size(); ++k)
+      for (size_t k = 0; k < num_cases; ++k)
         if (g == route.groups.size() || route.case_group[k] == route.groups[g])
           scenes.push_back(&route.bench.scenes[k].sums[v]);
       m[v] = real_metrics(scenes);
@@ -60,7 +82,7 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
     if (!route.bench.diagnosed) continue;
     std::array<double, kNumTerms + 1> gap{};
     int n = 0;
-    for (size_t k = 0; k < cases.size(); ++k) {
+    for (size_t k = 0; k < num_cases; ++k) {
       if (g != route.groups.size() && route.case_group[k] != route.groups[g]) continue;
       const EnergyCheck& e = route.bench.scenes[k].energy[kFullModel];
       for (int t = 0; t < kNumTerms; ++t) gap[t] += e.truth[t] - e.result[t];
@@ -70,7 +92,6 @@ RealRoute run_route(const std::string& name, const std::vector<RealCase>& cases,
     for (double& x : gap) x /= std::max(n, 1);
     route.energy_gap.push_back(gap);
   }
-  return route;
 }
 
 // The photo's line cue for init, when the bench has a detector and the case a photo.
@@ -163,6 +184,7 @@ nlohmann::json metrics_json(const RealMetrics& m) {
 bool RealBenchOptions::validate(std::string* error) const {
   if (data_dir.empty()) *error = "the data folder is not set";
   else if (threads < 1) *error = "threads must be at least 1";
+  else if (noise_seeds < 1 || noise_seeds > 100) *error = "noise_seeds must be in [1, 100]";
   else if (!i3db.validate(error) || !noise.validate(error) || !infer.validate(error) || !init.validate(error))
     return false;
   else return true;
@@ -228,25 +250,30 @@ RealMetrics real_metrics(const std::vector<const EvalSums*>& scenes) {
   return m;
 }
 
-RealBenchResult run_real_bench(const RealBenchOptions& options,
-                               const std::function<void(const std::string&, int, int)>& progress) {
-  std::string why;
-  if (!options.validate(&why)) throw std::invalid_argument(why);
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// The routes at one noise seed; with `tag`, each case's name gains "@<seed>".
+std::vector<RealRoute> seed_routes(const RealBenchOptions& options, std::uint64_t seed, bool tag,
+                                   const std::function<void(const std::string&, int, int)>& progress) {
   const fs::path i3db_dir = options.data_dir / "i3db", sun_dir = options.data_dir / "sunrgbd-samples";
+  auto tagged = [&](std::vector<RealCase> v) {
+    if (tag)
+      for (RealCase& c : v) c.name += "@" + std::to_string(seed);
+    return v;
+  };
   std::vector<RealCase> cases;
   if (fs::is_directory(i3db_dir))
-    cases = i3db_cases(i3db_dir, options.i3db, options.noise, KeypointSource::kTruthProjected, options.seed);
+    cases = i3db_cases(i3db_dir, options.i3db, options.noise, KeypointSource::kTruthProjected, seed);
   if (fs::is_directory(sun_dir / "label")) {
     std::vector<RealCase> sun = sunrgbd_cases(sun_dir);
     cases.insert(cases.end(), sun.begin(), sun.end());
   }
   if (cases.empty()) throw std::runtime_error(options.data_dir.string() + ": no i3db/ or sunrgbd-samples/ folder");
-  RealBenchResult result;
+  cases = tagged(std::move(cases));
+  std::vector<RealRoute> routes;
   const RealNoise& noise = options.noise;
-  const std::uint64_t seed = options.seed;
   if (options.perturbed)
-    result.routes.push_back(run_route(
+    routes.push_back(run_route(
         "perturbed", cases,
         [&](const RealCase& c, int k) {
           // Its own stream: the observations used seed + k.
@@ -267,13 +294,34 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
       }
       return initial_from_observations(c.observations, options.init, cues);
     };
-    result.routes.push_back(run_route("observations", cases, start, run, options, progress));
+    routes.push_back(run_route("observations", cases, start, run, options, progress));
     if (fs::is_directory(i3db_dir)) {
-      const std::vector<RealCase> lcr =
-          i3db_cases(i3db_dir, options.i3db, noise, KeypointSource::kDetected, options.seed);
-      result.routes.push_back(run_route("observations_lcrnet", lcr, start, run, options, progress));
+      const std::vector<RealCase> lcr = tagged(i3db_cases(i3db_dir, options.i3db, noise, KeypointSource::kDetected, seed));
+      routes.push_back(run_route("observations_lcrnet", lcr, start, run, options, progress));
     }
   }
+  return routes;
+}
+
+}  // namespace
+
+RealBenchResult run_real_bench(const RealBenchOptions& options,
+                               const std::function<void(const std::string&, int, int)>& progress) {
+  std::string why;
+  if (!options.validate(&why)) throw std::invalid_argument(why);
+  const auto t0 = std::chrono::steady_clock::now();
+  RealBenchResult result;
+  for (int s = 0; s < options.noise_seeds; ++s) {
+    const std::uint64_t seed = options.seed + 100 * static_cast<std::uint64_t>(s);
+    std::vector<RealRoute> routes = seed_routes(options, seed, options.noise_seeds > 1, progress);
+    if (s == 0) {
+      result.routes = std::move(routes);
+      continue;
+    }
+    for (size_t r = 0; r < routes.size(); ++r) append_route(&result.routes[r], std::move(routes[r]));
+  }
+  if (options.noise_seeds > 1)
+    for (RealRoute& r : result.routes) summarise_route(&r);
   const fs::path t3d = options.data_dir / "total3d-demo";
   if (options.total3d && fs::is_directory(t3d)) {
     std::vector<fs::path> dirs;
@@ -285,6 +333,8 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+
 
 std::string real_bench_tables(const RealBenchResult& r) {
   std::string out;

@@ -29,6 +29,11 @@ struct RealBenchOptions {
   I3dbSceneOptions i3db;
   RealNoise noise;
   std::uint64_t seed = 1;          // case k's noise: seed + k
+  // Noise seeds: the benchmark runs at seed, seed + 100, ..., seed + 100 (noise_seeds - 1)
+  // and reports the means over every (scene, seed), which are the means of the runs'
+  // own means (each holds the same scenes); a case's name gains "@<seed>" when there
+  // are several. One seed's 28 scenes can flatter a variant by a few hundredths.
+  int noise_seeds = 1;
   InferOptions infer;              // the full model; case k infers with infer.seed + k
   SceneInitOptions init;           // the observations route's init (and run's options)
   int threads = 2;
