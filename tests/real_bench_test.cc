@@ -116,6 +116,35 @@ TEST(RealBench, PerturbedSeedOneFullAheadOfWithoutHoi) {
   EXPECT_LT(all[kFullModel].pose3d_m, all[kWithoutHoi].pose3d_m - 0.01);
 }
 
+// Over six noise seeds (1, 101, ..., 501; --seeds 6), where no seed's luck decides: from
+// a perturbed start the full model beats the start and w/o physics on 3D IoU and depth
+// (0.410 / 0.236 m against 0.375 / 0.253 m; the start 0.282 / 0.284 m), and the known
+// shortfalls, strict: w/o HOI leads 3D IoU by 0.006 (0.416; Scene04's sit frames, where
+// the chain turns the couch toward its sitter) and w/o physics has the better pose
+// (0.229 against 0.249 m; Scene04's, docs/benchmark.md).
+TEST(RealBench, PerturbedOverSixNoiseSeeds) {
+  HOLISTIC_REQUIRE_SHARED();
+  RealBenchOptions o;
+  o.data_dir = testing::shared_dir() / "data";
+  o.threads = 2;
+  o.observations = o.total3d = false;
+  o.noise_seeds = 6;
+  const RealBenchResult r = run_real_bench(o);
+  const auto& all = group(route("perturbed", r), "all");
+  EXPECT_EQ(all[kFullModel].scenes, 6 * 28);
+  const RealMetrics &start = all[kInitialState], &full = all[kFullModel];
+  const RealMetrics &no_hoi = all[kWithoutHoi], &no_physics = all[kWithoutPhysics];
+  EXPECT_GT(full.iou3d, start.iou3d + 0.1);
+  EXPECT_LT(full.depth_m, start.depth_m - 0.03);
+  EXPECT_LT(full.pose3d_m, start.pose3d_m - 0.1);
+  EXPECT_GT(full.iou3d, no_physics.iou3d + 0.02);
+  EXPECT_LT(full.depth_m, no_physics.depth_m - 0.01);
+  EXPECT_LT(no_hoi.iou3d - full.iou3d, 0.01);
+  EXPECT_GT(no_hoi.iou3d, full.iou3d) << "the full model now leads w/o HOI over six seeds: make it strict";
+  EXPECT_LT(full.pose3d_m - no_physics.pose3d_m, 0.03);
+  EXPECT_GT(full.pose3d_m, no_physics.pose3d_m) << "physics now helps the pose over six seeds: make it strict";
+}
+
 // From 2D alone, run is at least as good as init on depth and both pose errors (3D IoU:
 // a tie, below), the camera within 3 degrees, and the full model beats the ablations.
 TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
