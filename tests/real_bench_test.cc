@@ -122,15 +122,21 @@ TEST(RealBench, PerturbedSeedOneFullAheadOfWithoutHoi) {
 // shortfalls, strict: w/o HOI leads 3D IoU by 0.006 (0.416; Scene04's sit frames, where
 // the chain turns the couch toward its sitter) and w/o physics has the better pose
 // (0.229 against 0.249 m; Scene04's, docs/benchmark.md).
+const RealBenchResult& six_seeds() {
+  static const RealBenchResult r = [] {
+    RealBenchOptions o;
+    o.data_dir = testing::shared_dir() / "data";
+    o.threads = 2;
+    o.total3d = false;
+    o.noise_seeds = 6;
+    return run_real_bench(o);
+  }();
+  return r;
+}
+
 TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
-  RealBenchOptions o;
-  o.data_dir = testing::shared_dir() / "data";
-  o.threads = 2;
-  o.observations = o.total3d = false;
-  o.noise_seeds = 6;
-  const RealBenchResult r = run_real_bench(o);
-  const auto& all = group(route("perturbed", r), "all");
+  const auto& all = group(route("perturbed", six_seeds()), "all");
   EXPECT_EQ(all[kFullModel].scenes, 6 * 28);
   const RealMetrics &start = all[kInitialState], &full = all[kFullModel];
   const RealMetrics &no_hoi = all[kWithoutHoi], &no_physics = all[kWithoutPhysics];
@@ -143,6 +149,30 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_GT(no_hoi.iou3d, full.iou3d) << "the full model now leads w/o HOI over six seeds: make it strict";
   EXPECT_LT(full.pose3d_m - no_physics.pose3d_m, 0.03);
   EXPECT_GT(full.pose3d_m, no_physics.pose3d_m) << "physics now helps the pose over six seeds: make it strict";
+}
+
+// From 2D alone over six noise seeds: run at or above init on 3D IoU (0.216 -> 0.221) and
+// the pose (0.466 -> 0.387 m), its depth a tie (0.466 -> 0.465 m), the camera within 3
+// degrees, the full model ahead of w/o physics on 3D IoU and depth and of both ablations
+// on the pose; known shortfalls, strict: people +0.191 m too far (init +0.350), w/o HOI's
+// 3D IoU 0.223 against 0.221.
+TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto& all = group(route("observations", six_seeds()), "all");
+  const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
+  const RealMetrics &no_hoi = all[kWithoutHoi], &no_physics = all[kWithoutPhysics];
+  EXPECT_GT(run.iou3d, init.iou3d + 0.002);
+  EXPECT_LT(run.depth_m, init.depth_m + 0.003);
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.05);
+  EXPECT_LT(run.pitch_err_deg, 3.0);
+  EXPECT_LT(run.roll_err_deg, 3.0);
+  EXPECT_LT(init.camera_height_err_m, 0.17);  // 0.155; 0.187 with a category's objects counted apart
+  EXPECT_GT(run.iou3d, no_physics.iou3d + 0.005);
+  EXPECT_LT(run.depth_m, no_physics.depth_m - 0.01);
+  EXPECT_LT(run.pose3d_m, no_hoi.pose3d_m);
+  EXPECT_LT(run.pose3d_m, no_physics.pose3d_m);
+  EXPECT_LT(run.root_depth_bias_m, 0.25);
+  EXPECT_GT(run.root_depth_bias_m, 0.1) << "people from 2D now within 0.1 m over six seeds: make it strict";
 }
 
 // From 2D alone, run is at least as good as init on depth and both pose errors (3D IoU:
