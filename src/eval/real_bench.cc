@@ -334,8 +334,6 @@ RealBenchResult run_real_bench(const RealBenchOptions& options,
   return result;
 }
 
-
-
 std::string real_bench_tables(const RealBenchResult& r) {
   std::string out;
   char line[512];
