@@ -167,7 +167,11 @@ TEST(Contact, ABoxItsParentRefusesRestsOnTheFloorWhenASlideReachesIt) {
 }
 
 // Whole inference: with the step (the default) every object of a perturbed random scene
-// rests; the option turns it off and meta.contact says what it did.
+// rests; the option turns it off and meta.contact says what it did. The default schedule:
+// a shortened one leaves the chain farther from contact than users see (with 3000
+// proposals a phase, one of these two scenes kept a table 0.28 m over the floor that the
+// step may not close at the image's expense; over 40 such scenes with the default
+// schedule one does, whether or not the tilt move is on).
 TEST(Contact, InferRestsEveryObjectUnlessTurnedOff) {
   for (std::uint64_t seed : {3u, 7u}) {
     const Scene truth = make_random_scene(10, 1, seed);
@@ -175,7 +179,6 @@ TEST(Contact, InferRestsEveryObjectUnlessTurnedOff) {
     perturb.seed = seed;
     const Scene start = perturb_scene(truth, perturb);
     InferOptions options;
-    options.phase1.iterations = options.phase3.iterations = 3000;
     const InferResult on = infer(start, options);
     options.rest_on_supports = false;
     const InferResult off = infer(start, options);

@@ -282,7 +282,8 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   // scenes of the next test improve on. With the camera weighing a category's objects as
   // one model (CameraInitOptions::same_category_correlation, 2026-12-25; these rooms'
   // objects of a category are all of its mean size) init reaches 0.379 and 0.158 m, run
-  // over three seeds 0.383 and 0.153 m.
+  // over three seeds 0.383 and 0.153 m; with the tilt move on (2026-12-25) run 0.396 and
+  // 0.146 m, where at commit d954efa the move let these right cameras drift.
   EXPECT_GT(b.iou3d, a.iou3d - 0.005);
   EXPECT_LT(b.depth, a.depth + 0.005);
 }

@@ -3,6 +3,7 @@
 // docs/benchmark.md ("Real data") with margins a regression would break.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "eval/real_bench.h"
@@ -48,38 +49,45 @@ TEST(RealBench, CasesComeFromEveryRecordingAndTheSamples) {
   std::printf("%s", real_bench_tables(real()).c_str());
 }
 
+// Over six noise seeds (1, 101, ..., 501; --seeds 6), where no seed's luck decides; one
+// run shared by the tests below.
+const RealBenchResult& six_seeds() {
+  static const RealBenchResult r = [] {
+    RealBenchOptions o;
+    o.data_dir = testing::shared_dir() / "data";
+    o.threads = 2;
+    o.total3d = false;
+    o.noise_seeds = 6;
+    return run_real_bench(o);
+  }();
+  return r;
+}
+
 // From a 3D detector's start (the truth perturbed), inference improves the 3D on every
-// recording: 3D IoU up, depth error down; and the pose.
+// recording: 3D IoU up, depth error down, the 2D fit; and the people. Over six seeds: at
+// one seed SUN RGB-D's four photos can tie on depth (seed 1: 0.181 -> 0.185 m).
 TEST(RealBench, PerturbedStartImproves3dOnEveryRecording) {
   HOLISTIC_REQUIRE_SHARED();
-  const RealRoute& p = route("perturbed");
+  const RealRoute& p = route("perturbed", six_seeds());
   for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd", "all"}) {
     const RealMetrics& start = group(p, g)[kInitialState];
     const RealMetrics& full = group(p, g)[kFullModel];
-    // Measured (2026-12-18, with the final contact step and the wall term's whole side):
-    // Scene04 0.286 -> 0.433, Scene13 0.207 -> 0.363, SUN RGB-D 0.403 -> 0.486; depth
-    // 0.319 -> 0.272, 0.287 -> 0.225, 0.181 -> 0.168 m. Exact contact on the estimated
-    // floor gives SUN RGB-D's depth back 0.018 m of its gain (0.150 m without:
-    // rest_on_supports false).
+    // Measured (2026-12-25, with the tilt move): Scene04 0.333 -> 0.528, Scene13 0.209 ->
+    // 0.398, SUN RGB-D 0.349 -> 0.433; depth 0.282 -> 0.206, 0.292 -> 0.213, 0.262 ->
+    // 0.224 m (without the tilt move 0.410 over all, depth 0.236 m).
     EXPECT_GT(full.iou3d, start.iou3d + 0.07) << g;
-    EXPECT_LT(full.depth_m, start.depth_m - 0.01) << g;
+    EXPECT_LT(full.depth_m, start.depth_m - 0.02) << g;
     EXPECT_GT(full.iou2d, start.iou2d + 0.25) << g;
   }
-  const RealMetrics& all = group(p, "all")[kFullModel];
-  const RealMetrics& start = group(p, "all")[kInitialState];
-  EXPECT_GT(all.iou3d, 0.40);   // 0.410 (0.397 without the contact step)
-  EXPECT_LT(all.depth_m, 0.25); // 0.237
-  EXPECT_LT(all.pose3d_m, start.pose3d_m - 0.1);  // 0.397 -> 0.242 (0.351 with an adult's stature prior)
-  EXPECT_LT(group(p, "i3db/Scene04")[kFullModel].pose3d_m, group(p, "i3db/Scene04")[kInitialState].pose3d_m - 0.03);
-  // Scene13's people improve too (0.376 -> 0.361 m; 0.383 before the wall term scored
-  // a side rather than a corner).
-  EXPECT_LT(group(p, "i3db/Scene13")[kFullModel].pose3d_m, group(p, "i3db/Scene13")[kInitialState].pose3d_m);
-  // Physics helps the objects (3D IoU 0.373 without, depth 0.249) and Scene13's people
-  // (0.207 without, 0.197 with). Scene04's skeletons stand 0.5-0.7 m above its furniture's
-  // floor (../shared/data/README.md), so holding them to one floor costs its pose (0.226
-  // without, 0.287 with) and the mean over all (0.216 against 0.242).
-  EXPECT_GT(all.iou3d, group(p, "all")[kWithoutPhysics].iou3d + 0.01);
-  EXPECT_LT(all.depth_m, group(p, "all")[kWithoutPhysics].depth_m);
+  for (const std::string g : {"i3db/Scene04", "i3db/Scene13"})  // 0.386 -> 0.172, 0.381 -> 0.140 m
+    EXPECT_LT(group(p, g)[kFullModel].pose3d_m, group(p, g)[kInitialState].pose3d_m - 0.15) << g;
+  // Physics helps the objects (3D IoU 0.425 without, depth 0.233 m) and Scene13's people
+  // (0.145 m without, 0.140 with). Scene04's skeletons stand 0.5-0.7 m above its
+  // furniture's floor (../shared/data/README.md): one floor costs its pose (0.136 m
+  // without, 0.172 with; see PerturbedOverSixNoiseSeeds).
+  const auto& all = group(p, "all");
+  EXPECT_GT(all[kFullModel].iou3d, all[kWithoutPhysics].iou3d + 0.02);
+  EXPECT_LT(all[kFullModel].depth_m, all[kWithoutPhysics].depth_m - 0.01);
   EXPECT_LT(group(p, "i3db/Scene13")[kFullModel].pose3d_m, group(p, "i3db/Scene13")[kWithoutPhysics].pose3d_m);
 }
 
@@ -104,36 +112,39 @@ TEST(RealBench, AdultScaledI3dbPeopleImproveAndLandAtTheirDepth) {
   EXPECT_LT(std::abs(o[kFullModel].iou3d - o[kInitialState].iou3d), 0.01);
 }
 
-// Noise seed 1 from a perturbed start: the full model ahead of w/o HOI (3D IoU 0.410
-// against 0.405, depth 0.237 against 0.253 m, pose 0.242 against 0.270 m). A pin of this
-// seed, not a claim: over six seeds w/o HOI leads 3D IoU in five (docs/benchmark.md). With
-// an adult's stature prior (before 2026-12-24) w/o HOI led at this seed (0.416 / 0.406).
-TEST(RealBench, PerturbedSeedOneFullAheadOfWithoutHoi) {
+// Noise seed 1, the default run's figures (docs/benchmark.md): start 0.269 / 0.286 m /
+// 0.397 m (3D IoU, depth, pose) -> 0.461 / 0.211 m / 0.178 m; before the tilt move 0.410
+// / 0.237 m / 0.242 m. Every recording's 3D IoU and 2D fit rise.
+TEST(RealBench, PerturbedSeedOne) {
+  HOLISTIC_REQUIRE_SHARED();
+  const RealRoute& p = route("perturbed");
+  for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd"}) {
+    EXPECT_GT(group(p, g)[kFullModel].iou3d, group(p, g)[kInitialState].iou3d + 0.07) << g;
+    EXPECT_GT(group(p, g)[kFullModel].iou2d, group(p, g)[kInitialState].iou2d + 0.25) << g;
+  }
+  const RealMetrics &start = group(p, "all")[kInitialState], &full = group(p, "all")[kFullModel];
+  EXPECT_GT(full.iou3d, 0.45);
+  EXPECT_LT(full.depth_m, start.depth_m - 0.05);
+  EXPECT_LT(full.pose3d_m, start.pose3d_m - 0.15);
+  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.42 -> 0.73 (1.47 without the tilt move)
+}
+
+// Noise seed 1 against w/o HOI: the full model has the better pose (0.178 against 0.203
+// m); w/o HOI leads 3D IoU by 0.003 (0.464 / 0.461) and depth (0.206 / 0.211 m), strict.
+// Before the tilt move the full model led both at this seed (0.410 / 0.405).
+TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed"), "all");
-  EXPECT_GT(all[kFullModel].iou3d, all[kWithoutHoi].iou3d);
-  EXPECT_LT(all[kFullModel].depth_m, all[kWithoutHoi].depth_m - 0.005);
   EXPECT_LT(all[kFullModel].pose3d_m, all[kWithoutHoi].pose3d_m - 0.01);
+  EXPECT_LT(all[kWithoutHoi].iou3d - all[kFullModel].iou3d, 0.01);
+  EXPECT_GT(all[kWithoutHoi].iou3d, all[kFullModel].iou3d) << "the full model now leads at seed 1: make it strict";
 }
 
-// Over six noise seeds (1, 101, ..., 501; --seeds 6), where no seed's luck decides: from
-// a perturbed start the full model beats the start and w/o physics on 3D IoU and depth
-// (0.410 / 0.236 m against 0.375 / 0.253 m; the start 0.282 / 0.284 m), and the known
-// shortfalls, strict: w/o HOI leads 3D IoU by 0.006 (0.416; Scene04's sit frames, where
-// the chain turns the couch toward its sitter) and w/o physics has the better pose
-// (0.229 against 0.249 m; Scene04's, docs/benchmark.md).
-const RealBenchResult& six_seeds() {
-  static const RealBenchResult r = [] {
-    RealBenchOptions o;
-    o.data_dir = testing::shared_dir() / "data";
-    o.threads = 2;
-    o.total3d = false;
-    o.noise_seeds = 6;
-    return run_real_bench(o);
-  }();
-  return r;
-}
-
+// Six seeds: the full model beats the start and w/o physics on 3D IoU and depth (0.459 /
+// 0.212 m against 0.425 / 0.233 m; the start 0.282 / 0.284 m) and w/o HOI on the pose
+// (0.156 against 0.166 m), ties w/o HOI on 3D IoU (0.4588 / 0.4587) and depth (0.212 /
+// 0.211 m); known shortfall, strict: w/o physics has the better pose (0.141 m;
+// Scene04's, docs/benchmark.md).
 TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed", six_seeds()), "all");
@@ -145,8 +156,10 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_LT(full.pose3d_m, start.pose3d_m - 0.1);
   EXPECT_GT(full.iou3d, no_physics.iou3d + 0.02);
   EXPECT_LT(full.depth_m, no_physics.depth_m - 0.01);
-  EXPECT_LT(no_hoi.iou3d - full.iou3d, 0.01);
-  EXPECT_GT(no_hoi.iou3d, full.iou3d) << "the full model now leads w/o HOI over six seeds: make it strict";
+  EXPECT_LT(std::abs(no_hoi.iou3d - full.iou3d), 0.005);
+  EXPECT_LT(std::abs(no_hoi.depth_m - full.depth_m), 0.005);
+  EXPECT_LT(full.pose3d_m, no_hoi.pose3d_m - 0.005);
+  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.37 -> 0.67 (1.51 without the tilt move)
   EXPECT_LT(full.pose3d_m - no_physics.pose3d_m, 0.03);
   EXPECT_GT(full.pose3d_m, no_physics.pose3d_m) << "physics now helps the pose over six seeds: make it strict";
 }
@@ -182,13 +195,14 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   const auto& all = group(route("observations"), "all");
   const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
   // With the stature prior measured on real skeletons run gains object 3D IoU from 2D
-  // alone (0.224 -> 0.233; with an adult's, a tie: 0.207 -> 0.209).
+  // alone (0.224 -> 0.229, 0.233 before the tilt move; with an adult's, a tie: 0.207 ->
+  // 0.209).
   EXPECT_GT(run.iou3d, init.iou3d + 0.005);
-  EXPECT_LE(run.depth_m, init.depth_m);     // 0.432 -> 0.428 m
-  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.295 m
+  EXPECT_LE(run.depth_m, init.depth_m);     // 0.4317 -> 0.4315 m (0.428 before the tilt move)
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.287 m
   EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.1 px
-  EXPECT_LT(run.pitch_err_deg, 3.0);             // 2.00
-  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.59
+  EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.99
+  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.45
   EXPECT_GT(init.iou3d, 0.19);  // the camera init (robust scale 1 spread): 0.157 before
   // A category's objects weigh as one model in the camera (2026-12-25): height error
   // 0.160 m, 0.192 with each object counted on its own.
@@ -197,7 +211,7 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
   // Known shortfalls, strict: run gives up 1.7 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.890); people stand +0.088 m too far at this seed (+0.192 over six; init
+  // (0.907 -> 0.893); people stand +0.068 m too far at this seed (+0.189 over six; init
   // +0.271; +0.109 with each object counted on its own in the camera, +0.399 with an
   // adult's stature prior), as the camera is placed 0.13 m too high: i3DB's furniture
   // stands 0.87 of SUN RGB-D's heights over the floor its walkers give (docs/benchmark.md).

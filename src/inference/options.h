@@ -99,9 +99,11 @@ struct InferOptions {
   double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
   double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
   double scene_scale_probability = 0.01;  // of the global moves (scale, tilt)
-  // Share of the global moves that turn pitch or roll with the whole scene (0: none; see
-  // docs/inference.md for why it is off by default).
-  double tilt_move_fraction = 0.0;
+  // Share of the global moves that turn pitch or roll with the whole scene, the rest
+  // scale it (0: none). A pitch move alone shifts every projection and is refused; with
+  // the scene turned the images hold and the floor's fit judges the angle
+  // (docs/inference.md).
+  double tilt_move_fraction = 0.5;
   // After the last phase, put every object exactly on its support (contact.h,
   // rest_on_supports); off with use_physics.
   bool rest_on_supports = true;
