@@ -164,6 +164,30 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_GT(full.pose3d_m, no_physics.pose3d_m) << "physics now helps the pose over six seeds: make it strict";
 }
 
+// The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
+// couch 24, a Scene13 chair 6). The full model places the sitters better on both routes
+// (perturbed 0.194 -> 0.161 m, from 2D 0.400 -> 0.305 m) and from 2D the seat too (3D
+// IoU 0.437 -> 0.449); known shortfall, strict: from a perturbed start it gives up the
+// seat's (0.566 -> 0.511): Scene04's sitters sit up to 0.28 m in front of the couch's
+// centre line, and the sit prior pulls the couch (its centre 0.14 -> 0.28 m off in
+// 00044) and turns it (3 -> 14 degrees in 00062) toward them (docs/benchmark.md).
+TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
+  HOLISTIC_REQUIRE_SHARED();
+  const auto& p = group(route("perturbed", six_seeds()), "all");
+  const auto& o = group(route("observations", six_seeds()), "all");
+  EXPECT_EQ(p[kFullModel].type_count[kSit], 30);
+  EXPECT_EQ(p[kFullModel].type_count[kSitAt], 0);
+  EXPECT_LT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit] - 0.02);
+  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.05);
+  EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit]);
+  EXPECT_LT(p[kWithoutHoi].type_iou3d[kSit] - p[kFullModel].type_iou3d[kSit], 0.1);
+  EXPECT_GT(p[kWithoutHoi].type_iou3d[kSit], p[kFullModel].type_iou3d[kSit])
+      << "the sit prior no longer costs the seat from a perturbed start: make it strict";
+  // Every row's count is the number of its type's truth interactions; the JSON says the same.
+  const nlohmann::json j = real_bench_json(six_seeds());
+  EXPECT_EQ(j["routes"]["perturbed"]["all"]["full"]["by_interaction"]["sit"]["n"], 30);
+}
+
 // From 2D alone over six noise seeds: run at or above init on 3D IoU (0.216 -> 0.221) and
 // the pose (0.466 -> 0.387 m), its depth a tie (0.466 -> 0.465 m), the camera within 3
 // degrees, the full model ahead of w/o physics on 3D IoU and depth and of both ablations

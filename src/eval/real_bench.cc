@@ -176,7 +176,15 @@ nlohmann::json metrics_json(const RealMetrics& m) {
           {"camera_height_err_m", num(m.camera_height_err_m)},
           {"camera_height_bias_m", num(m.camera_height_bias_m)},
           {"violation_m", num(m.violation_m)},
-          {"collision_m3", num(m.collision_m3)}};
+          {"collision_m3", num(m.collision_m3)},
+          {"by_interaction", [&] {
+             nlohmann::json j = nlohmann::json::object();
+             for (int t = 0; t < kNumInteractions; ++t)
+               if (m.type_count[t] > 0)
+                 j[std::string(action_name(t))] = {
+                     {"n", m.type_count[t]}, {"iou3d", num(m.type_iou3d[t])}, {"pose3d_m", num(m.type_pose3d_m[t])}};
+             return j;
+           }()}};
 }
 
 }  // namespace
@@ -214,7 +222,13 @@ Scene initial_from_observations(const Scene& observations, const SceneInitOption
 RealMetrics real_metrics(const std::vector<const EvalSums*>& scenes) {
   SceneMean iou2d, iou3d, depth, depth_bias, pose2d, pose3d, root, root_bias, pitch, roll, height, height_bias,
       violation, collision;
+  std::array<Mean, kNumInteractions> type_iou, type_pose, type_seen;
   for (const EvalSums* s : scenes) {
+    for (int t = 0; t < kNumInteractions; ++t) {
+      type_iou[t].merge(s->type_iou3d[t]);
+      type_pose[t].merge(s->type_pose3d_m[t]);
+      type_seen[t].merge(s->type_miss[t]);  // one entry per truth interaction
+    }
     const EvalSums::ObjectMeans d = s->detected();
     iou2d.add(d.iou2d);
     iou3d.add(d.iou3d);
@@ -247,6 +261,11 @@ RealMetrics real_metrics(const std::vector<const EvalSums*>& scenes) {
   m.camera_height_bias_m = height_bias.value();
   m.violation_m = violation.value();
   m.collision_m3 = collision.value();
+  for (int t = 0; t < kNumInteractions; ++t) {
+    m.type_count[t] = type_seen[t].n;
+    if (type_iou[t].n > 0) m.type_iou3d[t] = type_iou[t].value();
+    if (type_pose[t].n > 0) m.type_pose3d_m[t] = type_pose[t].value();
+  }
   return m;
 }
 
@@ -364,6 +383,24 @@ std::string real_bench_tables(const RealBenchResult& r) {
                       fmt(m.camera_height_bias_m, "%+.3f").c_str());
         out += line;
       }
+    }
+    // The paper's Table 3 on these frames, over all groups.
+    const auto& all = route.metrics.back();
+    bool header = false;
+    for (int t = 0; t < kNumInteractions; ++t) {
+      if (all[kFullModel].type_count[t] == 0) continue;
+      if (!header) {
+        out += obs ? "  by interaction (Table 3; over the truth interactions): interacted object 3D IoU and pose 3D (m),\n"
+                     "  w/o HOI -> run\n"
+                   : "  by interaction (Table 3; over the truth interactions): interacted object 3D IoU and pose 3D (m),\n"
+                     "  w/o HOI -> full model\n";
+        header = true;
+      }
+      std::snprintf(line, sizeof line, "  %-16s %-11s %3d  %6s -> %s  %6s -> %s\n", std::string(action_name(t)).c_str(), "",
+                    all[kFullModel].type_count[t], fmt(all[kWithoutHoi].type_iou3d[t], "%.3f").c_str(),
+                    fmt(all[kFullModel].type_iou3d[t], "%.3f").c_str(), fmt(all[kWithoutHoi].type_pose3d_m[t], "%.3f").c_str(),
+                    fmt(all[kFullModel].type_pose3d_m[t], "%.3f").c_str());
+      out += line;
     }
     if (!route.energy_gap.empty()) {
       out += "  energy at the truth minus at the result (full model; unweighted terms, weighted total):\n";

@@ -58,6 +58,15 @@ struct RealMetrics {
   double pose2d_px = NAN, pose3d_m = NAN, root_err_m = NAN, root_depth_bias_m = NAN;
   double pitch_err_deg = NAN, roll_err_deg = NAN, camera_height_err_m = NAN, camera_height_bias_m = NAN;
   double violation_m = NAN, collision_m3 = NAN;
+  // The paper's Table 3 on these frames, per interaction type: over the truth
+  // interactions of that type in the group's scenes (pooled, as Table 3 pools), how many,
+  // the interacted object's 3D IoU (where it was matched) and the person's pose error (m).
+  std::array<int, kNumInteractions> type_count{};
+  std::array<double, kNumInteractions> type_iou3d, type_pose3d_m;
+  RealMetrics() {
+    type_iou3d.fill(NAN);
+    type_pose3d_m.fill(NAN);
+  }
 };
 
 struct RealRoute {
