@@ -390,13 +390,12 @@ std::string real_bench_tables(const RealBenchResult& r) {
     for (int t = 0; t < kNumInteractions; ++t) {
       if (all[kFullModel].type_count[t] == 0) continue;
       if (!header) {
-        out += obs ? "  by interaction (Table 3; over the truth interactions): interacted object 3D IoU and pose 3D (m),\n"
-                     "  w/o HOI -> run\n"
-                   : "  by interaction (Table 3; over the truth interactions): interacted object 3D IoU and pose 3D (m),\n"
-                     "  w/o HOI -> full model\n";
+        out += "  by interaction (Table 3; over the truth interactions): interacted object 3D IoU and pose 3D (m),\n"
+               "  w/o HOI -> ";
+        out += obs ? "run\n" : "full model\n";
         header = true;
       }
-      std::snprintf(line, sizeof line, "  %-16s %-11s %3d  %6s -> %s  %6s -> %s\n", std::string(action_name(t)).c_str(), "",
+      std::snprintf(line, sizeof line, "  %-28s %3d  %6s -> %s  %6s -> %s\n", std::string(action_name(t)).c_str(),
                     all[kFullModel].type_count[t], fmt(all[kWithoutHoi].type_iou3d[t], "%.3f").c_str(),
                     fmt(all[kFullModel].type_iou3d[t], "%.3f").c_str(), fmt(all[kWithoutHoi].type_pose3d_m[t], "%.3f").c_str(),
                     fmt(all[kFullModel].type_pose3d_m[t], "%.3f").c_str());

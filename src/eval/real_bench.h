@@ -12,6 +12,7 @@
 // plausibility after `run`.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "eval/bench.h"
 #include "eval/real_cases.h"
 #include "init/scene_init.h"
+#include "scene/actions.h"
 
 namespace holistic {
 
