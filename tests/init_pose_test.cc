@@ -245,6 +245,13 @@ TEST(HumanInit, OptionsValidate) {
   o = {};
   o.min_joints = 1;
   EXPECT_FALSE(o.validate(&e));
+  o = {};
+  o.max_lowest_joint_m = 0;
+  EXPECT_FALSE(o.validate(&e));
+  EXPECT_NE(e.find("max_lowest_joint_m"), std::string::npos);
+  o = {};
+  o.min_joint_range_m = -1;
+  EXPECT_FALSE(o.validate(&e));
 }
 
 TEST(HumanInit, TooFewKeypointsLeavesThePersonAlone) {

@@ -244,6 +244,42 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   EXPECT_GT(run.root_depth_bias_m, 0.05) << "the people's depth bias is gone: make it strict";
 }
 
+// A real detector's jumbled joints (LCR-Net on i3DB Scene13, frame 00252: the right hip
+// drawn below the right knee) were best fitted as a person lying along the line of sight,
+// placed 0.07 m from the camera and about 1 m above the floor (6.6 m away in truth). A
+// placement no body can take is lifted again without its posture: every joint at least
+// 0.3 m from the camera, the lowest within 0.8 m of the floor. Over six seeds that took
+// init's LCR-Net pose error 0.659 -> 0.526 m (Scene13 0.794 -> 0.529 m), run's 0.729 ->
+// 0.581 m; the projected keypoints' figures did not move.
+TEST(RealBench, JumbledDetectionIsNotPlacedAtTheCamera) {
+  HOLISTIC_REQUIRE_SHARED();
+  RealBenchOptions o;
+  const std::vector<RealCase> cases =
+      i3db_cases(testing::shared_dir() / "data" / "i3db", o.i3db, o.noise, KeypointSource::kDetected, 1);
+  int seen = 0;
+  for (const RealCase& c : cases) {
+    if (c.name != "i3db/Scene13/00252") continue;
+    ++seen;
+    const InitResult r = init_scene(c.observations, o.init, {});
+    ASSERT_TRUE(r.scene.humans.at(0).pose.has_value());
+    const double floor_z = r.scene.layout->bottom_z();
+    double lowest = INFINITY, nearest = INFINITY;
+    for (const Vec3& j : r.scene.humans[0].pose->joints_in_world()) {
+      lowest = std::min(lowest, j.z());
+      nearest = std::min(nearest, j.norm());
+    }
+    EXPECT_GE(nearest, 0.3);
+    EXPECT_LE(lowest - floor_z, 0.8);
+    const auto& person = r.report.humans.people.at(0);
+    EXPECT_NE(person.posture, "lie");
+    EXPECT_NE(person.note.find("lifted again without lie"), std::string::npos) << person.note;
+  }
+  EXPECT_EQ(seen, 1);
+  const auto& lcr = group(route("observations_lcrnet", six_seeds()), "i3db/Scene13");
+  EXPECT_LT(lcr[kInitialState].pose3d_m, 0.6);  // 0.529 (0.794 before)
+  EXPECT_LT(lcr[kFullModel].pose3d_m, 0.6);     // 0.531 (0.826 before)
+}
+
 // The Total3D demo photos after run: every object rests on the floor, another object or
 // a wall within 5 cm, no category is unknown, and the boxes still fit the detections.
 TEST(RealBench, Total3dPhotosArePlausible) {

@@ -30,6 +30,7 @@ bool HumanInitOptions::validate(std::string* error) const {
   if (!(stature_sigma_rel > 0)) return fail("stature_sigma_rel must be positive");
   if (!(stature_ratio >= 0.5 && stature_ratio <= 1.5)) return fail("stature_ratio must lie in [0.5, 1.5]");
   if (!(min_scale > 0 && max_scale >= min_scale)) return fail("need 0 < min_scale <= max_scale");
+  if (!(min_joint_range_m >= 0) || !(max_lowest_joint_m > 0)) return fail("need min_joint_range_m >= 0 and max_lowest_joint_m > 0");
   if (!(action_min_probability >= 0 && action_min_probability <= 1))
     return fail("action_min_probability must be in [0, 1]");
   return true;
@@ -98,6 +99,18 @@ std::string format(const char* fmt, double a, double b = 0) {
   return buf;
 }
 
+// Whether a placed body is one a person can take: every joint at least
+// opt.min_joint_range_m from the camera, and the lowest within
+// opt.max_lowest_joint_m of the floor (a person stands, sits or lies on something).
+bool plausible_placement(const Joints3& world, double floor_z, const HumanInitOptions& opt) {
+  double lowest = INFINITY;
+  for (const Vec3& j : world) {
+    if (!(j.norm() >= opt.min_joint_range_m)) return false;
+    lowest = std::min(lowest, j.z());
+  }
+  return lowest - floor_z <= opt.max_lowest_joint_m;
+}
+
 }  // namespace
 
 HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& opt) {
@@ -138,74 +151,100 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
       report.people.push_back(std::move(p));
       continue;
     }
-    // (a) lift.
-    const LiftResult lift = lift_pose(h.keypoints, cam, posture_probabilities(h.actions),
-                                      hand_action(h.actions), lift_opt);
-    if (!lift.ok) {
+    // (a) lift, (b) place; again without the posture when the placed body is one no
+    // body takes (a joint at the lens, or floating over the floor): jumbled keypoints
+    // (a detector's left and right swapped) are best explained by a pose seen end on,
+    // a person lying along the line of sight, that the anchors then place at the camera.
+    std::array<double, kNumPostures> posture_prob = posture_probabilities(h.actions);
+    const HumanInitPerson before = p;
+    HumanInitPerson first;
+    Joints3 world, first_world;
+    bool lifted = false;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      p = before;
+      const LiftResult lift = lift_pose(h.keypoints, cam, posture_prob, hand_action(h.actions), lift_opt);
+      if (!lift.ok) {
+        if (attempt > 0) p = first, world = first_world;  // the first placement stands
+        break;
+      }
+      lifted = true;
+      p.posture = std::string(posture_name(lift.posture));
+      p.lift_residual_px = lift.residual_px;
+      // (b) place: the anchor joint whose h0 pins the depth best goes through the
+      // pinhole equation; its depth ratio to the lift (scale about the camera, which keeps
+      // the 2D fit) is fused with the lift's own depth from the template's bone lengths.
+      world = lift.world;
+      const Anchor* best = nullptr;
+      Vec3 best_v3d = Vec3::Zero();
+      double best_rel = std::numeric_limits<double>::infinity();
+      const std::vector<Anchor> anchors =
+          std::isfinite(floor_z) ? anchor_candidates(lift, h.keypoints, opt) : std::vector<Anchor>{};
+      double extent_px = 1.0;
+      {
+        Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+        for (int j = 0; j < kNumJoints; ++j) {
+          if (h.keypoints.confidence[j] < opt.min_confidence) continue;
+          lo = lo.cwiseMin(h.keypoints.uv[j]);
+          hi = hi.cwiseMax(h.keypoints.uv[j]);
+        }
+        extent_px = std::max((hi - lo).maxCoeff(), 1.0);
+      }
+      const double focal = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
+      for (const Anchor& a : anchors) {
+        const double z = floor_z + a.height;
+        if (std::abs(z) < opt.min_anchor_drop_m) continue;  // plane too near the camera
+        Vec3 v3d;
+        if (!solve_pinhole(cam, h.keypoints.uv[a.joint], z, kMaxRangeM, &v3d)) continue;
+        if (lift.world[a.joint].norm() < 1e-6) continue;
+        // Relative depth error of this anchor: h0's own uncertainty and the keypoint's
+        // noise (in metres at the person's distance) over the drop below the camera.
+        const double noise_m = opt.keypoint_sigma_rel * extent_px * lift.world[a.joint].norm() / focal;
+        const double rel = std::hypot(a.sigma, noise_m) / std::abs(z);
+        if (rel < best_rel) {
+          best_rel = rel;
+          best = &a;
+          best_v3d = v3d;
+        }
+      }
+      if (best) {
+        const Vec3& fitted = lift.world[best->joint];
+        const double s_anchor = best_v3d.norm() / fitted.norm();
+        // Inverse-variance fusion in log depth: the anchor's against the stature prior's
+        // (the prior table's stature: the template's size times stature_ratio).
+        const double wa = 1.0 / (best_rel * best_rel);
+        const double wb = 1.0 / (opt.stature_sigma_rel * opt.stature_sigma_rel);
+        const double fused = std::exp((wa * std::log(s_anchor) + wb * std::log(stature)) / (wa + wb));
+        p.scale = std::clamp(fused, stature * opt.min_scale, stature * opt.max_scale);
+        p.anchor_scale = s_anchor;
+        if (p.scale != fused) p.note = format("align scale %.3f clamped to %.3f", fused, p.scale);
+        // Scaled about the camera, then shifted along with the anchor's observed ray.
+        const Vec3 shift = best_v3d / s_anchor - fitted;
+        for (int j = 0; j < kNumJoints; ++j) world[j] = p.scale * (lift.world[j] + shift);
+        p.anchor_joint = best->joint;
+        p.anchor_height_m = best->height;
+      } else {
+        p.scale = stature;
+        for (Vec3& j : world) j *= stature;  // about the camera: the 2D fit stays
+        p.note = "no anchor joint usable: depth from the template's bone lengths";
+        report.warnings.push_back("human " + h.id + ": " + p.note);
+      }
+      if (attempt > 0) {
+        p.note = (p.note.empty() ? "" : p.note + "; ") + "lifted again without " + first.posture +
+                 ", whose fit was placed where no body can be";
+        break;
+      }
+      if (!std::isfinite(floor_z) || plausible_placement(world, floor_z, opt)) break;
+      first = p;
+      first_world = world;
+      first.note = (p.note.empty() ? "" : p.note + "; ") + "placed where no body can be, and no other posture fits";
+      posture_prob[static_cast<int>(lift.posture)] = 0.0;
+    }
+    if (!lifted) {
+      p = before;
       p.note = "the lift found no finite fit: not posed";
       report.warnings.push_back("human " + h.id + ": " + p.note);
       report.people.push_back(std::move(p));
       continue;
-    }
-    p.posture = std::string(posture_name(lift.posture));
-    p.lift_residual_px = lift.residual_px;
-    // (b) place: the anchor joint whose h0 pins the depth best goes through the
-    // pinhole equation; its depth ratio to the lift (scale about the camera, which keeps
-    // the 2D fit) is fused with the lift's own depth from the template's bone lengths.
-    Joints3 world = lift.world;
-    const Anchor* best = nullptr;
-    Vec3 best_v3d = Vec3::Zero();
-    double best_rel = std::numeric_limits<double>::infinity();
-    const std::vector<Anchor> anchors =
-        std::isfinite(floor_z) ? anchor_candidates(lift, h.keypoints, opt) : std::vector<Anchor>{};
-    double extent_px = 1.0;
-    {
-      Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-      for (int j = 0; j < kNumJoints; ++j) {
-        if (h.keypoints.confidence[j] < opt.min_confidence) continue;
-        lo = lo.cwiseMin(h.keypoints.uv[j]);
-        hi = hi.cwiseMax(h.keypoints.uv[j]);
-      }
-      extent_px = std::max((hi - lo).maxCoeff(), 1.0);
-    }
-    const double focal = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
-    for (const Anchor& a : anchors) {
-      const double z = floor_z + a.height;
-      if (std::abs(z) < opt.min_anchor_drop_m) continue;  // plane too near the camera
-      Vec3 v3d;
-      if (!solve_pinhole(cam, h.keypoints.uv[a.joint], z, kMaxRangeM, &v3d)) continue;
-      if (lift.world[a.joint].norm() < 1e-6) continue;
-      // Relative depth error of this anchor: h0's own uncertainty and the keypoint's
-      // noise (in metres at the person's distance) over the drop below the camera.
-      const double noise_m = opt.keypoint_sigma_rel * extent_px * lift.world[a.joint].norm() / focal;
-      const double rel = std::hypot(a.sigma, noise_m) / std::abs(z);
-      if (rel < best_rel) {
-        best_rel = rel;
-        best = &a;
-        best_v3d = v3d;
-      }
-    }
-    if (best) {
-      const Vec3& fitted = lift.world[best->joint];
-      const double s_anchor = best_v3d.norm() / fitted.norm();
-      // Inverse-variance fusion in log depth: the anchor's against the stature prior's
-      // (the prior table's stature: the template's size times stature_ratio).
-      const double wa = 1.0 / (best_rel * best_rel);
-      const double wb = 1.0 / (opt.stature_sigma_rel * opt.stature_sigma_rel);
-      const double fused = std::exp((wa * std::log(s_anchor) + wb * std::log(stature)) / (wa + wb));
-      p.scale = std::clamp(fused, stature * opt.min_scale, stature * opt.max_scale);
-      p.anchor_scale = s_anchor;
-      if (p.scale != fused) p.note = format("align scale %.3f clamped to %.3f", fused, p.scale);
-      // Scaled about the camera, then shifted along with the anchor's observed ray.
-      const Vec3 shift = best_v3d / s_anchor - fitted;
-      for (int j = 0; j < kNumJoints; ++j) world[j] = p.scale * (lift.world[j] + shift);
-      p.anchor_joint = best->joint;
-      p.anchor_height_m = best->height;
-    } else {
-      p.scale = stature;
-      for (Vec3& j : world) j *= stature;  // about the camera: the 2D fit stays
-      p.note = "no anchor joint usable: depth from the template's bone lengths";
-      report.warnings.push_back("human " + h.id + ": " + p.note);
     }
     // (c) the scene's parametrisation: canonical yaw from hips and shoulders, local
     // offsets at scale 1.

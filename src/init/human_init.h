@@ -56,6 +56,12 @@ struct HumanInitOptions {
   double stature_ratio = HoiPriors::builtin().stature_ratio;
   // The align step's scale (stature / 1.75 m) is clamped to this range times stature_ratio.
   double min_scale = 0.8, max_scale = 1.2;
+  // A placed body with a joint nearer the camera than min_joint_range_m, or whose lowest
+  // joint is more than max_lowest_joint_m above the floor, is no body a person takes: the
+  // lift is tried again without its posture (the first placement stands if none other
+  // fits).
+  double min_joint_range_m = 0.3;
+  double max_lowest_joint_m = 0.8;
   bool detect_actions = true;   // false: leave empty action maps empty
   // Detected actions below this probability are left out of the person's map.
   double action_min_probability = 0.05;
