@@ -111,6 +111,73 @@ bool plausible_placement(const Joints3& world, double floor_z, const HumanInitOp
   return lowest - floor_z <= opt.max_lowest_joint_m;
 }
 
+constexpr const char* kNoAnchorNote = "no anchor joint usable: depth from the template's bone lengths";
+
+// (b) place: the anchor joint whose h0 pins the depth best goes through the pinhole
+// equation; its depth ratio to the lift (scale about the camera, which keeps the 2D fit)
+// is fused with the lift's own depth from the template's bone lengths. The placed joints
+// (world frame); the scale, the anchor and what fell back go into *p.
+Joints3 place_lift(const LiftResult& lift, const Keypoints2& kp, const Camera& cam, double floor_z,
+                   const HumanInitOptions& opt, HumanInitPerson* p) {
+  constexpr double kMaxRangeM = 100.0;
+  const double stature = opt.stature_ratio;
+  Joints3 world = lift.world;
+  const Anchor* best = nullptr;
+  Vec3 best_v3d = Vec3::Zero();
+  double best_rel = std::numeric_limits<double>::infinity();
+  const std::vector<Anchor> anchors =
+      std::isfinite(floor_z) ? anchor_candidates(lift, kp, opt) : std::vector<Anchor>{};
+  double extent_px = 1.0;
+  {
+    Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (kp.confidence[j] < opt.min_confidence) continue;
+      lo = lo.cwiseMin(kp.uv[j]);
+      hi = hi.cwiseMax(kp.uv[j]);
+    }
+    extent_px = std::max((hi - lo).maxCoeff(), 1.0);
+  }
+  const double focal = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
+  for (const Anchor& a : anchors) {
+    const double z = floor_z + a.height;
+    if (std::abs(z) < opt.min_anchor_drop_m) continue;  // plane too near the camera
+    Vec3 v3d;
+    if (!solve_pinhole(cam, kp.uv[a.joint], z, kMaxRangeM, &v3d)) continue;
+    if (lift.world[a.joint].norm() < 1e-6) continue;
+    // Relative depth error of this anchor: h0's own uncertainty and the keypoint's
+    // noise (in metres at the person's distance) over the drop below the camera.
+    const double noise_m = opt.keypoint_sigma_rel * extent_px * lift.world[a.joint].norm() / focal;
+    const double rel = std::hypot(a.sigma, noise_m) / std::abs(z);
+    if (rel < best_rel) {
+      best_rel = rel;
+      best = &a;
+      best_v3d = v3d;
+    }
+  }
+  if (best) {
+    const Vec3& fitted = lift.world[best->joint];
+    const double s_anchor = best_v3d.norm() / fitted.norm();
+    // Inverse-variance fusion in log depth: the anchor's against the stature prior's
+    // (the prior table's stature: the template's size times stature_ratio).
+    const double wa = 1.0 / (best_rel * best_rel);
+    const double wb = 1.0 / (opt.stature_sigma_rel * opt.stature_sigma_rel);
+    const double fused = std::exp((wa * std::log(s_anchor) + wb * std::log(stature)) / (wa + wb));
+    p->scale = std::clamp(fused, stature * opt.min_scale, stature * opt.max_scale);
+    p->anchor_scale = s_anchor;
+    if (p->scale != fused) p->note = format("align scale %.3f clamped to %.3f", fused, p->scale);
+    // Scaled about the camera, then shifted along with the anchor's observed ray.
+    const Vec3 shift = best_v3d / s_anchor - fitted;
+    for (int j = 0; j < kNumJoints; ++j) world[j] = p->scale * (lift.world[j] + shift);
+    p->anchor_joint = best->joint;
+    p->anchor_height_m = best->height;
+  } else {
+    p->scale = stature;
+    for (Vec3& j : world) j *= stature;  // about the camera: the 2D fit stays
+    p->note = kNoAnchorNote;
+  }
+  return world;
+}
+
 }  // namespace
 
 HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& opt) {
@@ -126,8 +193,6 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
   lift_opt.max_iterations = opt.max_iterations;
   lift_opt.yaw_starts = opt.yaw_starts;
   const Camera& cam = scene->camera;
-  constexpr double kMaxRangeM = 100.0;
-  const double stature = opt.stature_ratio;
 
   for (SceneHuman& h : scene->humans) {
     HumanInitPerson p;
@@ -170,64 +235,7 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
       lifted = true;
       p.posture = std::string(posture_name(lift.posture));
       p.lift_residual_px = lift.residual_px;
-      // (b) place: the anchor joint whose h0 pins the depth best goes through the
-      // pinhole equation; its depth ratio to the lift (scale about the camera, which keeps
-      // the 2D fit) is fused with the lift's own depth from the template's bone lengths.
-      world = lift.world;
-      const Anchor* best = nullptr;
-      Vec3 best_v3d = Vec3::Zero();
-      double best_rel = std::numeric_limits<double>::infinity();
-      const std::vector<Anchor> anchors =
-          std::isfinite(floor_z) ? anchor_candidates(lift, h.keypoints, opt) : std::vector<Anchor>{};
-      double extent_px = 1.0;
-      {
-        Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-        for (int j = 0; j < kNumJoints; ++j) {
-          if (h.keypoints.confidence[j] < opt.min_confidence) continue;
-          lo = lo.cwiseMin(h.keypoints.uv[j]);
-          hi = hi.cwiseMax(h.keypoints.uv[j]);
-        }
-        extent_px = std::max((hi - lo).maxCoeff(), 1.0);
-      }
-      const double focal = 0.5 * (cam.K(0, 0) + cam.K(1, 1));
-      for (const Anchor& a : anchors) {
-        const double z = floor_z + a.height;
-        if (std::abs(z) < opt.min_anchor_drop_m) continue;  // plane too near the camera
-        Vec3 v3d;
-        if (!solve_pinhole(cam, h.keypoints.uv[a.joint], z, kMaxRangeM, &v3d)) continue;
-        if (lift.world[a.joint].norm() < 1e-6) continue;
-        // Relative depth error of this anchor: h0's own uncertainty and the keypoint's
-        // noise (in metres at the person's distance) over the drop below the camera.
-        const double noise_m = opt.keypoint_sigma_rel * extent_px * lift.world[a.joint].norm() / focal;
-        const double rel = std::hypot(a.sigma, noise_m) / std::abs(z);
-        if (rel < best_rel) {
-          best_rel = rel;
-          best = &a;
-          best_v3d = v3d;
-        }
-      }
-      if (best) {
-        const Vec3& fitted = lift.world[best->joint];
-        const double s_anchor = best_v3d.norm() / fitted.norm();
-        // Inverse-variance fusion in log depth: the anchor's against the stature prior's
-        // (the prior table's stature: the template's size times stature_ratio).
-        const double wa = 1.0 / (best_rel * best_rel);
-        const double wb = 1.0 / (opt.stature_sigma_rel * opt.stature_sigma_rel);
-        const double fused = std::exp((wa * std::log(s_anchor) + wb * std::log(stature)) / (wa + wb));
-        p.scale = std::clamp(fused, stature * opt.min_scale, stature * opt.max_scale);
-        p.anchor_scale = s_anchor;
-        if (p.scale != fused) p.note = format("align scale %.3f clamped to %.3f", fused, p.scale);
-        // Scaled about the camera, then shifted along with the anchor's observed ray.
-        const Vec3 shift = best_v3d / s_anchor - fitted;
-        for (int j = 0; j < kNumJoints; ++j) world[j] = p.scale * (lift.world[j] + shift);
-        p.anchor_joint = best->joint;
-        p.anchor_height_m = best->height;
-      } else {
-        p.scale = stature;
-        for (Vec3& j : world) j *= stature;  // about the camera: the 2D fit stays
-        p.note = "no anchor joint usable: depth from the template's bone lengths";
-        report.warnings.push_back("human " + h.id + ": " + p.note);
-      }
+      world = place_lift(lift, h.keypoints, cam, floor_z, opt, &p);
       if (attempt > 0) {
         p.note = (p.note.empty() ? "" : p.note + "; ") + "lifted again without " + first.posture +
                  ", whose fit was placed where no body can be";
@@ -246,6 +254,7 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
       report.people.push_back(std::move(p));
       continue;
     }
+    if (p.anchor_joint < 0) report.warnings.push_back("human " + h.id + ": " + kNoAnchorNote);
     // (c) the scene's parametrisation: canonical yaw from hips and shoulders, local
     // offsets at scale 1.
     HumanPose pose = HumanPose::from_joints(world);
