@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "geometry/trig.h"
 
@@ -11,21 +10,15 @@ namespace {
 
 constexpr int kMaxCellsPerSide = 64;
 constexpr double kMinCellM = 0.5;
-// Up to this many entities a neighbour query scans every stored bound instead of the grid.
-constexpr int kScanMaxEntities = 24;
+// Up to this many entities value() sums every pair: sorting for the sweep costs more
+// than it saves. (Neighbour queries use the lists at every size: a scan of every stored
+// bound, which small rooms once took, cost 13 % more instructions a proposal at 20
+// objects and 2 people, 5 % at 10 / 2 and 2.5 % at 5 / 1.)
+constexpr int kPlainValueMaxEntities = 24;
 // How far an entity's bounds may drift (m) before its neighbour list is rebuilt: a few
 // proposal steps, so that most proposals are answered by the list, while the list holds
 // few entities beyond those that overlap.
 constexpr double kListMarginM = 0.2;
-
-// Two doubles (GCC/Clang vector extensions: lane-wise IEEE compares, SSE2 on x86-64).
-typedef double Pair __attribute__((vector_size(16)));
-typedef long long PairMask __attribute__((vector_size(16)));
-inline Pair load_pair(const double* p) {
-  Pair v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 
 // Bounds as CollisionTerm keeps them (x0, y0, x1, y1). Written as "not outside", so a
 // NaN bound meets nothing and lies within nothing.
@@ -71,16 +64,8 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
   }
 
   const StateView view(state);
-  scan_ = num_entities_ <= kScanMaxEntities;
+  plain_value_ = num_entities_ <= kPlainValueMaxEntities;
   stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
-  if (scan_) {
-    cells_.clear();
-    const size_t padded = (num_entities_ + 1) & ~1;
-    for (auto* column : {&scan_x0_, &scan_y0_, &scan_x1_, &scan_y1_}) column->assign(padded, NAN);
-    neighbours_.assign(padded, 0);
-    for (int e = 0; e < num_entities_; ++e) store_bounds(e, entity_bounds(view, e));
-    return;
-  }
   // Grid over the room (plus a margin); entities outside it land in the border cells,
   // which keeps every overlap query correct.
   const YawBox& L = state.layout;
@@ -147,33 +132,6 @@ void CollisionTerm::cell_range(const Bounds& b, int* i0, int* j0, int* i1, int* 
   *j1 = cell(b.y1, origin_y_, ny_);
 }
 
-void CollisionTerm::store_bounds(int e, const Bounds& b) {
-  stored_bounds_[e] = b;
-  scan_x0_[e] = b.x0;
-  scan_y0_[e] = b.y0;
-  scan_x1_[e] = b.x1;
-  scan_y1_[e] = b.y1;
-}
-
-int CollisionTerm::scan_neighbours(const Bounds& b, int e) const {
-  // Two stored bounds per step and no branch on the outcome: whether a bound meets the
-  // query is a coin toss to the branch predictor. The comparisons are those of the
-  // plain test (a NaN meets nothing).
-  const Pair qx0 = {b.x0, b.x0}, qy0 = {b.y0, b.y0}, qx1 = {b.x1, b.x1}, qy1 = {b.y1, b.y1};
-  int* out = neighbours_.data();
-  int n = 0;
-  const int padded = static_cast<int>(scan_x0_.size());
-  for (int o = 0; o < padded; o += 2) {
-    const PairMask meets = (load_pair(&scan_x0_[o]) <= qx1) & (qx0 <= load_pair(&scan_x1_[o])) &
-                           (load_pair(&scan_y0_[o]) <= qy1) & (qy0 <= load_pair(&scan_y1_[o]));
-    out[n] = o;
-    n += (meets[0] != 0) & (o != e);
-    out[n] = o + 1;
-    n += (meets[1] != 0) & (o + 1 != e);
-  }
-  return n;
-}
-
 void CollisionTerm::insert(int e) {
   int i0, j0, i1, j1;
   cell_range(grown_[e], &i0, &j0, &i1, &j1);
@@ -235,7 +193,7 @@ double CollisionTerm::value(const StateView& view) const {
   // Large rooms: sort and sweep along x over the bounds of this view (the whole-scene
   // move scores scaled copies of the state, so the stored bounds do not apply), instead
   // of all n^2 / 2 pairs. Non-finite bounds (degenerate states) take the plain loop.
-  bool sweep = !scan_;
+  bool sweep = !plain_value_;
   for (int e = 0; sweep && e < num_entities_; ++e) {
     sweep_bounds_[e] = entity_bounds(view, e);
     const Bounds& b = sweep_bounds_[e];
@@ -268,7 +226,6 @@ bool CollisionTerm::reads(NodeId node) const {
 }
 
 int CollisionTerm::find_neighbours(const Bounds& b, int e) const {
-  if (scan_) return scan_neighbours(b, e);
   // Within the entity's grown bounds every entity that can meet `b` is on its list
   // (their stored bounds lie within their grown bounds, and grown bounds that meet are
   // listed both ways); the list is ascending already.
@@ -306,7 +263,7 @@ int CollisionTerm::grid_query(const Bounds& b, int e, bool stored_too) const {
       }
     }
   }
-  // Ascending, as the scan finds them (a handful: insertion sort). A cell's order
+  // Ascending, as the lists hold them (a handful: insertion sort). A cell's order
   // depends on which entities moved through it before.
   for (int k = 1; k < n; ++k) {
     const int v = out[k];
@@ -389,10 +346,6 @@ void CollisionTerm::forget_dependents(const SceneState& state, NodeId node, std:
 void CollisionTerm::commit(const SceneState& state, NodeId node) {
   const int e = entity_of(node);
   if (e < 0) return;
-  if (scan_) {
-    store_bounds(e, entity_bounds(StateView(state), e));
-    return;
-  }
   const Bounds b = entity_bounds(StateView(state), e);
   stored_bounds_[e] = b;
   if (!within(b, grown_[e])) regrow(e, b);

@@ -13,10 +13,10 @@
 // larger one, and the lists' upkeep when an entity's bounds leave its grown bounds, use a
 // uniform grid of the grown bounds on the floor plane (cells about as wide as the mean
 // entity). Either way the cost depends on the crowd around the node, not on the number
-// of objects in the room; rooms of a few entities scan the stored bounds instead. Either way it sums the pairs in ascending
-// order of the neighbour, so a value does not depend on the order in which entities
-// entered the grid's cells. value() finds overlapping pairs by sorting the bounds along
-// x (a sweep), not by testing all of them.
+// of objects in the room. Either way it sums the pairs in ascending order of the
+// neighbour, so a value does not depend on the order in which entities entered the
+// grid's cells. value() finds overlapping pairs by sorting the bounds along x (a sweep),
+// not by testing all of them, in rooms of more than a couple of dozen entities.
 #pragma once
 
 #include <cstdint>
@@ -59,16 +59,14 @@ class CollisionTerm final : public EnergyTerm {
   // grid's) meet `b`, and, when `stored_too`, whose stored bounds meet it as well.
   int grid_query(const Bounds& b, int entity, bool stored_too) const;
   int entity_of(NodeId node) const;
-  void store_bounds(int entity, const Bounds& b);
   // Writes into neighbours_, in ascending order, the entities other than `entity` whose
-  // stored bounds meet `b`; returns how many. scan_neighbours is the scan mode's.
+  // stored bounds meet `b`; returns how many.
   int find_neighbours(const Bounds& b, int entity) const;
-  int scan_neighbours(const Bounds& b, int entity) const;
 
   const Problem* problem_ = nullptr;
   int num_entities_ = 0;
   std::vector<std::uint8_t> exempt_;  // num_entities^2: 1 when the pair is not penalised
-  bool scan_ = false;  // few entities: queries scan stored_bounds_, no grid is kept
+  bool plain_value_ = false;  // few entities: value() sums every pair, no sweep
   // Grid over the floor plane.
   double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0, inv_cell_m_ = 1.0;
   int nx_ = 1, ny_ = 1;
@@ -76,9 +74,6 @@ class CollisionTerm final : public EnergyTerm {
   std::vector<Bounds> stored_bounds_;        // bounds each entity was last told of
   std::vector<Bounds> grown_;                // stored bounds grown by the margin, when regrown
   std::vector<std::vector<int>> lists_;      // per entity, ascending; capacity reserved
-  // Scan mode: the stored bounds as columns, padded to an even count with NaN (which
-  // meets nothing), for the scan two entities at a time.
-  std::vector<double> scan_x0_, scan_y0_, scan_x1_, scan_y1_;
   mutable std::vector<int> neighbours_;
   mutable std::vector<std::uint32_t> stamp_; // de-duplicates neighbours across cells
   mutable std::uint32_t query_ = 0;
