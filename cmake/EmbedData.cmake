@@ -30,3 +30,22 @@ function(holistic_embed_json target symbol file)
     VERBATIM)
   target_sources(${target} PRIVATE "${out}")
 endfunction()
+
+# holistic_embed_category_rows(<target> <file>): compiles the category table <file> into
+# <target> as the rows of src/scene/category_rows.h (cmake/embed/category_rows.cc), which
+# CategoryTable::builtin() reads without decoding a document.
+if(NOT TARGET holistic_category_rows_tool)
+  add_executable(holistic_category_rows_tool ${CMAKE_CURRENT_LIST_DIR}/embed/category_rows.cc)
+  target_link_libraries(holistic_category_rows_tool PRIVATE nlohmann_json::nlohmann_json)
+  set_target_properties(holistic_category_rows_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
+endif()
+
+function(holistic_embed_category_rows target file)
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/embedded_category_rows.cc")
+  add_custom_command(
+    OUTPUT "${out}"
+    COMMAND holistic_category_rows_tool "${file}" "${out}"
+    DEPENDS "${file}" holistic_category_rows_tool
+    VERBATIM)
+  target_sources(${target} PRIVATE "${out}")
+endfunction()

@@ -179,9 +179,9 @@ TEST(Categories, TableCoversTheSpec) {
 }
 
 TEST(Categories, TheBuiltInTableIsTheShippedFile) {
-  // The binary embeds data/categories.json as CBOR without its source notes
-  // (cmake/EmbedData.cmake):
-  // every field the code reads must survive, value for value.
+  // The binary embeds data/categories.json as rows of plain data without its source
+  // notes (cmake/embed/category_rows.cc): every field the code reads must survive, value
+  // for value, and the rows take the checks and normalisation of from_json.
   std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/categories.json");
   ASSERT_TRUE(in.good());
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

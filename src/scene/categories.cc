@@ -8,13 +8,10 @@
 #include <unordered_map>
 
 #include "scene/actions.h"
+#include "scene/category_rows.h"
 
 namespace holistic {
 
-namespace embedded {
-extern const unsigned char categories_cbor[];
-extern const std::size_t categories_cbor_size;
-}
 
 namespace {
 
@@ -79,9 +76,6 @@ Vec3 get_size(const json& v, const std::string& path) {
   for (int i = 0; i < 3; ++i) {
     if (!v[i].is_number()) fail(path + "/" + std::to_string(i), "expected a number");
     out[i] = v[i].get<double>();
-    if (!std::isfinite(out[i]) || out[i] <= 0.0) {
-      fail(path + "/" + std::to_string(i), "must be a positive finite number of metres");
-    }
   }
   return out;
 }
@@ -100,9 +94,103 @@ std::vector<std::string> get_strings(const json& obj, const std::string& path, c
 
 }  // namespace
 
+// What from_json and the built-in rows share: every check and normalisation after a
+// category's fields are read, so both give the same table (and the same errors).
+class CategoryTable::Builder {
+ public:
+  Builder() { table_.unknown_ = -1; }
+
+  void add(Category c, const std::string& path) {
+    for (const auto& [size, key] : {std::pair{&c.size_mean_m, "/size_mean_m/"}, std::pair{&c.size_std_m, "/size_std_m/"}})
+      for (int i = 0; i < 3; ++i)
+        if (!std::isfinite((*size)[i]) || (*size)[i] <= 0.0)
+          fail(path + key + std::to_string(i), "must be a positive finite number of metres");
+    for (size_t k = 0; k < c.interactions.size(); ++k) {
+      // A misspelt label would silently never match a person's action.
+      const auto a = parse_action(c.interactions[k]);
+      if (!a || !is_interaction(*a)) {
+        fail(path + "/interactions/" + std::to_string(k),
+             "\"" + c.interactions[k] + "\" is not an interaction label");
+      }
+    }
+    if (!(c.seat_height_fraction > 0.0 && c.seat_height_fraction <= 1.0)) {
+      fail(path + "/seat_height_fraction",
+           "must be in (0, 1]: the seat's height above the box bottom over the box height");
+    }
+    // A name or alias meaning two categories would make find() depend on table order.
+    std::vector<std::string> spellings = c.aliases;
+    spellings.push_back(c.name);
+    std::vector<std::string> folded(spellings.size());
+    for (size_t k = 0; k < spellings.size(); ++k) {
+      folded[k] = folded_name(spellings[k]);
+      if (auto it = owner_.find(folded[k]); it != owner_.end())
+        fail(path, "\"" + spellings[k] + "\" already names category \"" + table_.categories_[it->second].name + "\"");
+    }
+    const int index = static_cast<int>(table_.categories_.size());
+    for (const std::string& f : folded) owner_.emplace(f, index);
+    // find()'s order: each category's name (the last spelling), then its aliases.
+    table_.spellings_.push_back({folded.back(), index});
+    for (size_t k = 0; k + 1 < folded.size(); ++k) table_.spellings_.push_back({folded[k], index});
+    double sum = 0.0;
+    for (const auto& [parent, prob] : c.support_prior) {
+      if (!std::isfinite(prob) || prob < 0.0) fail(path + "/support_prior/" + parent, "expected a probability");
+      sum += prob;
+    }
+    // The script rounds to 6 decimals; renormalise so the documented sum-to-one holds
+    // exactly, but refuse a table whose priors were edited into something else.
+    if (!c.support_prior.empty()) {
+      if (std::abs(sum - 1.0) > 1e-3) fail(path + "/support_prior", "probabilities sum to " + std::to_string(sum));
+      for (auto& [parent, prob] : c.support_prior) prob /= sum;
+    }
+    // Most probable first, so readers (and the sampler) see the likely parents early.
+    std::stable_sort(c.support_prior.begin(), c.support_prior.end(),
+                     [](const auto& a, const auto& b) { return a.second > b.second; });
+    if (c.name == "unknown") table_.unknown_ = index;
+    table_.categories_.push_back(std::move(c));
+  }
+
+  CategoryTable finish() {
+    if (table_.categories_.empty()) fail("/categories", "expected a non-empty array");
+    if (table_.unknown_ < 0) fail("/categories", "no category named \"unknown\"");
+    // Parents are checked once the whole table is known.
+    for (size_t i = 0; i < table_.categories_.size(); ++i) {
+      for (const auto& [parent, prob] : table_.categories_[i].support_prior) {
+        if (parent != "floor" && parent != "wall" && !table_.known(parent)) {
+          fail("/categories/" + std::to_string(i) + "/support_prior/" + parent,
+               "parent is not floor, wall or a category");
+        }
+      }
+    }
+    return std::move(table_);
+  }
+
+ private:
+  CategoryTable table_;
+  // Folded spelling -> category, to refuse a spelling that two categories share.
+  std::unordered_map<std::string, int> owner_;
+};
+
 const CategoryTable& CategoryTable::builtin() {
-  static const CategoryTable table = from_json(
-      json::from_cbor(embedded::categories_cbor, embedded::categories_cbor + embedded::categories_cbor_size));
+  // From rows compiled into the library (cmake/embed/category_rows.cc): decoding the
+  // table as a JSON document took 0.5 ms of every process's start.
+  static const CategoryTable table = [] {
+    Builder b;
+    for (int i = 0; i < embedded::kCategoryRowCount; ++i) {
+      const embedded::CategoryRow& r = embedded::kCategoryRows[i];
+      Category c;
+      c.name = r.name;
+      c.size_mean_m = Vec3(r.size_mean_m[0], r.size_mean_m[1], r.size_mean_m[2]);
+      c.size_std_m = Vec3(r.size_std_m[0], r.size_std_m[1], r.size_std_m[2]);
+      c.container = r.container;
+      c.small = r.small;
+      c.seat_height_fraction = r.seat_height_fraction;
+      c.interactions.assign(r.interactions, r.interactions + r.num_interactions);
+      c.aliases.assign(r.aliases, r.aliases + r.num_aliases);
+      for (int k = 0; k < r.num_support; ++k) c.support_prior.emplace_back(r.support[k].parent, r.support[k].probability);
+      b.add(std::move(c), "/categories/" + std::to_string(i));
+    }
+    return b.finish();
+  }();
   return table;
 }
 
@@ -121,10 +209,7 @@ CategoryTable CategoryTable::from_json(const nlohmann::json& doc) {
   const json& list = field(doc, "", "categories");
   if (!list.is_array() || list.empty()) fail("/categories", "expected a non-empty array");
 
-  CategoryTable table;
-  table.unknown_ = -1;
-  // Folded spelling -> category, to refuse a spelling that two categories share.
-  std::unordered_map<std::string, int> owner;
+  Builder b;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string path = "/categories/" + std::to_string(i);
     const json& e = list[i];
@@ -136,73 +221,22 @@ CategoryTable CategoryTable::from_json(const nlohmann::json& doc) {
     if (e.contains("container")) c.container = get_bool(e["container"], path + "/container");
     if (e.contains("small")) c.small = get_bool(e["small"], path + "/small");
     c.interactions = get_strings(e, path, "interactions");
-    for (size_t k = 0; k < c.interactions.size(); ++k) {
-      // A misspelt label would silently never match a person's action.
-      const auto a = parse_action(c.interactions[k]);
-      if (!a || !is_interaction(*a)) {
-        fail(path + "/interactions/" + std::to_string(k),
-             "\"" + c.interactions[k] + "\" is not an interaction label");
-      }
-    }
     c.aliases = get_strings(e, path, "aliases");
     if (auto it = e.find("seat_height_fraction"); it != e.end()) {
-      const std::string p = path + "/seat_height_fraction";
-      if (!it->is_number()) fail(p, "expected a number");
+      if (!it->is_number()) fail(path + "/seat_height_fraction", "expected a number");
       c.seat_height_fraction = it->get<double>();
-      if (!(c.seat_height_fraction > 0.0 && c.seat_height_fraction <= 1.0)) {
-        fail(p, "must be in (0, 1]: the seat's height above the box bottom over the box height");
-      }
     }
-    // A name or alias meaning two categories would make find() depend on table order.
-    std::vector<std::string> spellings = c.aliases;
-    spellings.push_back(c.name);
-    std::vector<std::string> folded(spellings.size());
-    for (size_t k = 0; k < spellings.size(); ++k) {
-      folded[k] = folded_name(spellings[k]);
-      if (auto it = owner.find(folded[k]); it != owner.end())
-        fail(path, "\"" + spellings[k] + "\" already names category \"" + table.categories_[it->second].name + "\"");
-    }
-    const int index = static_cast<int>(table.categories_.size());
-    for (const std::string& f : folded) owner.emplace(f, index);
-    // find()'s order: each category's name (the last spelling), then its aliases.
-    table.spellings_.push_back({folded.back(), index});
-    for (size_t k = 0; k + 1 < folded.size(); ++k) table.spellings_.push_back({folded[k], index});
     if (auto it = e.find("support_prior"); it != e.end()) {
       const std::string p = path + "/support_prior";
       if (!it->is_object()) fail(p, "expected an object of parent -> probability");
-      double sum = 0.0;
       for (const auto& [parent, value] : it->items()) {
-        if (!value.is_number() || !std::isfinite(value.get<double>()) ||
-            value.get<double>() < 0.0) {
-          fail(p + "/" + parent, "expected a probability");
-        }
+        if (!value.is_number()) fail(p + "/" + parent, "expected a probability");
         c.support_prior.emplace_back(parent, value.get<double>());
-        sum += value.get<double>();
-      }
-      // The script rounds to 6 decimals; renormalise so the documented sum-to-one holds
-      // exactly, but refuse a table whose priors were edited into something else.
-      if (!c.support_prior.empty()) {
-        if (std::abs(sum - 1.0) > 1e-3) fail(p, "probabilities sum to " + std::to_string(sum));
-        for (auto& [parent, prob] : c.support_prior) prob /= sum;
-      }
-      // Most probable first, so readers (and the sampler) see the likely parents early.
-      std::stable_sort(c.support_prior.begin(), c.support_prior.end(),
-                       [](const auto& a, const auto& b) { return a.second > b.second; });
-    }
-    if (c.name == "unknown") table.unknown_ = static_cast<int>(table.categories_.size());
-    table.categories_.push_back(std::move(c));
-  }
-  if (table.unknown_ < 0) fail("/categories", "no category named \"unknown\"");
-  // Parents are checked once the whole table is known.
-  for (size_t i = 0; i < table.categories_.size(); ++i) {
-    for (const auto& [parent, prob] : table.categories_[i].support_prior) {
-      if (parent != "floor" && parent != "wall" && !table.known(parent)) {
-        fail("/categories/" + std::to_string(i) + "/support_prior/" + parent,
-             "parent is not floor, wall or a category");
       }
     }
+    b.add(std::move(c), path);
   }
-  return table;
+  return b.finish();
 }
 
 int CategoryTable::find(std::string_view name) const {

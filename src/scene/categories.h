@@ -55,6 +55,7 @@ class CategoryTable {
   bool takes_part_in(int category, std::string_view action) const;
 
  private:
+  class Builder;
   std::vector<Category> categories_;
   int unknown_ = 0;
   struct Spelling {
