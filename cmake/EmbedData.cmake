@@ -1,10 +1,11 @@
 # holistic_embed_json(<target> <symbol> <file> [ITEMS <array>] [DROP_ITEM <members...>]
-#                     [DROP_TOP <members...>]): compiles <file> into <target> as
+#                     [DROP_TOP <members...>] [MLP_LAYERS <member>]): compiles <file> into <target> as
 #   extern const unsigned char <symbol>[];  extern const std::size_t <symbol>_size;
 # (the table as CBOR, read with nlohmann::json::from_cbor), so the shipped tables
 # (categories, priors, action weights) travel inside the binary, a run never depends on
 # the working directory, and no process lexes their text at start-up. DROP_TOP and
-# DROP_ITEM leave out members no code reads (cmake/embed/embed_json.cc).
+# DROP_ITEM leave out members no code reads; MLP_LAYERS writes a network's layers as plain
+# arrays instead (<symbol>_layer_count, _layer_shapes, _layer_values; cmake/embed/embed_json.cc).
 if(NOT TARGET holistic_embed_json_tool)
   add_executable(holistic_embed_json_tool ${CMAKE_CURRENT_LIST_DIR}/embed/embed_json.cc)
   target_link_libraries(holistic_embed_json_tool PRIVATE nlohmann_json::nlohmann_json)
@@ -12,7 +13,7 @@ if(NOT TARGET holistic_embed_json_tool)
 endif()
 
 function(holistic_embed_json target symbol file)
-  cmake_parse_arguments(EMBED "" "ITEMS" "DROP_TOP;DROP_ITEM" ${ARGN})
+  cmake_parse_arguments(EMBED "" "ITEMS;MLP_LAYERS" "DROP_TOP;DROP_ITEM" ${ARGN})
   set(out "${CMAKE_CURRENT_BINARY_DIR}/embedded_${symbol}.cc")
   set(options "")
   if(EMBED_DROP_TOP)
@@ -22,6 +23,9 @@ function(holistic_embed_json target symbol file)
   if(EMBED_DROP_ITEM)
     string(REPLACE ";" "," item "${EMBED_DROP_ITEM}")
     list(APPEND options --items ${EMBED_ITEMS} --drop-item ${item})
+  endif()
+  if(EMBED_MLP_LAYERS)
+    list(APPEND options --mlp-layers ${EMBED_MLP_LAYERS})
   endif()
   add_custom_command(
     OUTPUT "${out}"

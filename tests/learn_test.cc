@@ -146,8 +146,9 @@ TEST(ActionDetector, ShippedWeightsLoad) {
   EXPECT_EQ(d.meta().at("format"), "holistic-action-mlp/1");
 }
 
-// The binary carries data/action_mlp.json as CBOR (cmake/EmbedData.cmake): every weight,
-// bias and meta field as the file has it, bit for bit.
+// The binary carries data/action_mlp.json (cmake/EmbedData.cmake: the layers as plain
+// arrays, the rest as CBOR): every weight, bias and meta field as the file has it, bit
+// for bit.
 TEST(ActionDetector, TheBuiltInWeightsAreTheShippedFile) {
   std::ifstream in(std::string(HOLISTIC_SOURCE_DIR) + "/data/action_mlp.json");
   ASSERT_TRUE(in.good());

@@ -2,15 +2,24 @@
 // reads the table without lexing its text (the category table's 37 kB of text took
 // 0.5 ms of every start; binary numbers need no strtod).
 //
-//   embed_json IN OUT SYMBOL [--drop-top a,b] [--items ARRAY --drop-item x,y]
+//   embed_json IN OUT SYMBOL [--drop-top a,b] [--items ARRAY --drop-item x,y] [--mlp-layers KEY]
 //
 // writes OUT, a C++ source defining
 //   holistic::embedded::SYMBOL       (const unsigned char[], the CBOR bytes)
 //   holistic::embedded::SYMBOL_size  (std::size_t)
 // --drop-top removes top-level members and --drop-item members of every element of the
 // top-level array ARRAY first: the documentation a table carries for its readers
-// (sources, notes), which no code reads. Exits 1 with a message on any error.
+// (sources, notes), which no code reads. --mlp-layers takes the top-level member KEY (a
+// network's layers: [{"in", "out", "activation", "bias", "weights"}, ...], hidden layers
+// relu, the last sigmoid) out of the document and writes it as plain arrays,
+//   holistic::embedded::SYMBOL_layer_count   (int)
+//   holistic::embedded::SYMBOL_layer_shapes  (const int[]: in, out of each layer)
+//   holistic::embedded::SYMBOL_layer_values  (const double[]: each layer's weights, row
+//                                             by row (out x in), then its bias)
+// which a process copies without decoding (the action weights' 8,000 numbers took 0.5
+// ms to decode as a document). Exits 1 with a message on any error.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -29,16 +38,71 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// Shortest text that reads back as the same double.
+std::string number(const nlohmann::json& v, const std::string& where) {
+  if (!v.is_number()) throw std::runtime_error(where + ": expected a number");
+  const double x = v.get<double>();
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+// The definitions of SYMBOL_layer_* for the layers in `layers` (see the header).
+std::string mlp_arrays(const nlohmann::json& layers, const std::string& key, const std::string& symbol) {
+  if (!layers.is_array()) throw std::runtime_error("/" + key + ": expected an array of layers");
+  std::ostringstream shapes, values;
+  int previous_out = -1;
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const std::string where = "/" + key + "/" + std::to_string(l);
+    const nlohmann::json& j = layers[l];
+    if (!j.is_object() || !j.contains("in") || !j.contains("out") || !j["in"].is_number_integer() ||
+        !j["out"].is_number_integer())
+      throw std::runtime_error(where + ": needs whole numbers in and out");
+    const int in = j["in"].get<int>(), out = j["out"].get<int>();
+    if (in <= 0 || out <= 0) throw std::runtime_error(where + ": sizes must be positive");
+    if (previous_out >= 0 && in != previous_out)
+      throw std::runtime_error(where + "/in: does not match the previous layer's out");
+    const char* activation = l + 1 == layers.size() ? "sigmoid" : "relu";
+    if (j.value("activation", std::string()) != activation)
+      throw std::runtime_error(where + "/activation: must be " + activation);
+    const nlohmann::json w = j.value("weights", nlohmann::json()), b = j.value("bias", nlohmann::json());
+    if (!w.is_array() || static_cast<int>(w.size()) != out || !b.is_array() || static_cast<int>(b.size()) != out)
+      throw std::runtime_error(where + ": weights must be out x in and bias out long");
+    shapes << (l ? ", " : "") << in << ", " << out;
+    for (int r = 0; r < out; ++r) {
+      if (!w[r].is_array() || static_cast<int>(w[r].size()) != in)
+        throw std::runtime_error(where + "/weights/" + std::to_string(r) + ": must have in entries");
+      values << "\n";
+      for (int c = 0; c < in; ++c) values << number(w[r][c], where + "/weights") << ",";
+    }
+    values << "\n";
+    for (int r = 0; r < out; ++r) values << number(b[r], where + "/bias") << ",";
+    previous_out = out;
+  }
+  std::ostringstream o;
+  o << "extern const int " << symbol << "_layer_count;\n"
+    << "extern const int " << symbol << "_layer_shapes[];\n"
+    << "extern const double " << symbol << "_layer_values[];\n"
+    << "const int " << symbol << "_layer_count = " << layers.size() << ";\n"
+    << "const int " << symbol << "_layer_shapes[] = {" << shapes.str() << (layers.empty() ? "0" : "") << "};\n"
+    << "const double " << symbol << "_layer_values[] = {" << values.str() << (layers.empty() ? "0" : "")
+    << "\n};\n";
+  return o.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::cerr << "usage: embed_json IN OUT SYMBOL [--drop-top a,b] [--items ARRAY --drop-item x,y]\n";
+    std::cerr << "usage: embed_json IN OUT SYMBOL [--drop-top a,b] [--items ARRAY --drop-item x,y] [--mlp-layers KEY]\n";
     return 1;
   }
   const std::string in = argv[1], out = argv[2], symbol = argv[3];
   std::vector<std::string> drop_top, drop_item;
-  std::string items;
+  std::string items, mlp_key;
   if ((argc - 4) % 2 != 0) {
     std::cerr << "embed_json: " << argv[argc - 1] << " needs a value\n";
     return 1;
@@ -48,6 +112,7 @@ int main(int argc, char** argv) {
     if (flag == "--drop-top") drop_top = split(value);
     else if (flag == "--drop-item") drop_item = split(value);
     else if (flag == "--items") items = value;
+    else if (flag == "--mlp-layers") mlp_key = value;
     else {
       std::cerr << "embed_json: unknown option " << flag << "\n";
       return 1;
@@ -71,6 +136,16 @@ int main(int argc, char** argv) {
     for (auto& e : doc[items])
       if (e.is_object())
         for (const std::string& k : drop_item) e.erase(k);
+  std::string arrays;
+  if (!mlp_key.empty()) {
+    try {
+      arrays = mlp_arrays(doc.contains(mlp_key) ? doc[mlp_key] : nlohmann::json::array(), mlp_key, symbol);
+    } catch (const std::exception& e) {
+      std::cerr << "embed_json: " << in << ": " << e.what() << "\n";
+      return 1;
+    }
+    doc.erase(mlp_key);
+  }
   const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(doc);
   // Written whole to a temporary first, so a failed run leaves no half source behind.
   const std::string tmp = out + ".tmp";
@@ -85,7 +160,7 @@ int main(int argc, char** argv) {
       if (i % 24 == 0) o << "\n";
       o << static_cast<unsigned>(bytes[i]) << ",";
     }
-    o << "\n};\nconst std::size_t " << symbol << "_size = " << bytes.size() << ";\n}\n";
+    o << "\n};\nconst std::size_t " << symbol << "_size = " << bytes.size() << ";\n" << arrays << "}\n";
     if (!o) {
       std::cerr << "embed_json: cannot write " << tmp << "\n";
       return 1;

@@ -8,8 +8,11 @@
 namespace holistic {
 
 namespace embedded {
-extern const unsigned char action_mlp_cbor[];
+extern const unsigned char action_mlp_cbor[];  // the document without its layers
 extern const std::size_t action_mlp_cbor_size;
+extern const int action_mlp_cbor_layer_count;
+extern const int action_mlp_cbor_layer_shapes[];   // in, out of each layer
+extern const double action_mlp_cbor_layer_values[];  // weights row by row, then bias
 }
 
 Eigen::VectorXd action_features(const Keypoints2& kp, double min_confidence) {
@@ -142,6 +145,13 @@ ActionDetector ActionDetector::from_json(nlohmann::json doc) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("action weights: ") + e.what());
   }
+  doc.erase("layers");
+  return from_parts(std::move(mlp), std::move(doc));
+}
+
+ActionDetector ActionDetector::from_parts(ActionMlp mlp, nlohmann::json doc) {
+  if (!doc.is_object() || doc.value("format", "") != "holistic-action-mlp/1")
+    throw std::runtime_error("action weights: format must be holistic-action-mlp/1");
   if (!mlp.layers.empty()) {
     const auto& names = doc.at("actions");
     if (mlp.inputs() != kActionFeatures || mlp.outputs() != kNumActions ||
@@ -152,13 +162,25 @@ ActionDetector ActionDetector::from_json(nlohmann::json doc) {
       if (names[a].get<std::string>() != action_name(a))
         throw std::runtime_error("action weights: actions must be in scene/actions.h order");
   }
-  doc.erase("layers");
   return ActionDetector(std::move(mlp), std::move(doc));
 }
 
 const ActionDetector& ActionDetector::builtin() {
-  static const ActionDetector detector = from_json(nlohmann::json::from_cbor(
-      embedded::action_mlp_cbor, embedded::action_mlp_cbor + embedded::action_mlp_cbor_size));
+  // The layers as plain arrays (the build checked their shapes and activations), the rest
+  // of the document as CBOR: decoding 8,000 weights as a document took 0.5 ms.
+  static const ActionDetector detector = [] {
+    ActionMlp mlp;
+    const double* v = embedded::action_mlp_cbor_layer_values;
+    for (int l = 0; l < embedded::action_mlp_cbor_layer_count; ++l) {
+      const int in = embedded::action_mlp_cbor_layer_shapes[2 * l], out = embedded::action_mlp_cbor_layer_shapes[2 * l + 1];
+      MlpLayer layer{Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v, out, in),
+                     Eigen::Map<const Eigen::VectorXd>(v + static_cast<size_t>(out) * in, out)};
+      v += static_cast<size_t>(out) * (in + 1);
+      mlp.layers.push_back(std::move(layer));
+    }
+    return from_parts(std::move(mlp), nlohmann::json::from_cbor(embedded::action_mlp_cbor,
+                                                                embedded::action_mlp_cbor + embedded::action_mlp_cbor_size));
+  }();
   return detector;
 }
 

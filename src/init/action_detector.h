@@ -54,6 +54,9 @@ class ActionDetector {
   static ActionDetector from_json_text(const std::string& text);
   // The same from a parsed document.
   static ActionDetector from_json(nlohmann::json doc);
+  // The same from a network and the document's other fields (format, actions, ...),
+  // with from_json's checks of how the two fit.
+  static ActionDetector from_parts(ActionMlp mlp, nlohmann::json doc);
 
   ActionDetector() = default;
   ActionDetector(ActionMlp mlp, nlohmann::json meta);
