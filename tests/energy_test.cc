@@ -483,8 +483,9 @@ TEST(Human2dTerm, HandComputedPixelError) {
 }
 
 TEST(Human2dTerm, PairedKernelIsBitForBitTheScalarOne) {
-  // Random cameras and people, some joints behind the camera or missing, some of them
-  // NaN: the paired kernel must give exactly the per-joint result.
+  // Random cameras (usual and general intrinsics) and people, some joints behind the
+  // camera or missing, some of them NaN: the paired kernel must give exactly the
+  // per-joint result.
   Rng rng(17);
   int behind = 0, missing = 0;
   for (int trial = 0; trial < 2000; ++trial) {
@@ -492,6 +493,13 @@ TEST(Human2dTerm, PairedKernelIsBitForBitTheScalarOne) {
     const double f = rng.uniform(300, 1500);
     cam.K << f, rng.uniform(-2, 2), rng.uniform(200, 700), 0, f * rng.uniform(0.95, 1.05),
         rng.uniform(150, 500), 0, 0, 1;
+    // A third of the cameras with a K of general shape (the kernel leaves out the
+    // products of the usual shape's zeros and one).
+    if (trial % 3 == 0) {
+      cam.K *= rng.uniform(0.5, 2.0);
+      cam.K(1, 0) = rng.uniform(-2, 2);
+      cam.K(2, 1) = rng.uniform(-1e-3, 1e-3);
+    }
     cam.cam_from_world = cam_from_world_from_pitch_roll(rng.uniform(-0.5, 0.3), rng.uniform(-0.2, 0.2));
     Joints3 joints = zero_joints();
     Keypoints2 kp;

@@ -20,6 +20,39 @@ inline Pair pair_sqrt(Pair x) {
 
 }  // namespace
 
+namespace {
+
+// The distances of the joints to their keypoints (pixels) and whether each is in front
+// of the near plane. `upper` is K's usual shape, rows 2 and 3 being (0, k11, k12) and
+// (0, 0, 1): the products with those zeros and that one are left out, which changes no
+// distance of a finite joint (x + 0 y is x, up to the sign of a zero that the squares
+// drop).
+template <bool upper>
+[[gnu::always_inline]] inline void joint_distances(const Joints3& joints, const Mat3& R, const Mat3& K,
+                                                   const Keypoints2& kp, double* dist, long long* front) {
+  for (int j = 0; j < kNumJoints; j += 2) {
+    const int k = j + 1 < kNumJoints ? j + 1 : j;
+    const Pair x = {joints[j].x(), joints[k].x()}, y = {joints[j].y(), joints[k].y()},
+               z = {joints[j].z(), joints[k].z()};
+    const Pair cx = R(0, 0) * x + R(0, 1) * y + R(0, 2) * z;
+    const Pair cy = R(1, 0) * x + R(1, 1) * y + R(1, 2) * z;
+    const Pair cz = R(2, 1) * y + R(2, 2) * z + R(2, 0) * x;
+    const auto ahead = cz > Camera::kNearM;
+    const Pair qx = K(0, 0) * cx + K(0, 1) * cy + K(0, 2) * cz;
+    const Pair qy = upper ? K(1, 1) * cy + K(1, 2) * cz : K(1, 0) * cx + K(1, 1) * cy + K(1, 2) * cz;
+    const Pair qz = upper ? cz : K(2, 1) * cy + K(2, 2) * cz + K(2, 0) * cx;
+    const Pair du = qx / qz - Pair{kp.uv[j].x(), kp.uv[k].x()};
+    const Pair dv = qy / qz - Pair{kp.uv[j].y(), kp.uv[k].y()};
+    const Pair d = pair_sqrt(du * du + dv * dv);
+    dist[j] = d[0];
+    dist[j + 1] = d[1];
+    front[j] = ahead[0];
+    front[j + 1] = ahead[1];
+  }
+}
+
+}  // namespace
+
 double Human2dTerm::pixel_error(const Joints3& joints, const Camera& camera,
                                 const Keypoints2& kp, double behind_penalty_px) {
   // Each distance is computed as Camera::project and Eigen's norm compute it, with the
@@ -30,25 +63,10 @@ double Human2dTerm::pixel_error(const Joints3& joints, const Camera& camera,
   const Mat3& K = camera.K;
   double dist[kNumJoints + 1];
   long long front[kNumJoints + 1];
-  for (int j = 0; j < kNumJoints; j += 2) {
-    const int k = j + 1 < kNumJoints ? j + 1 : j;
-    const Pair x = {joints[j].x(), joints[k].x()}, y = {joints[j].y(), joints[k].y()},
-               z = {joints[j].z(), joints[k].z()};
-    const Pair cx = R(0, 0) * x + R(0, 1) * y + R(0, 2) * z;
-    const Pair cy = R(1, 0) * x + R(1, 1) * y + R(1, 2) * z;
-    const Pair cz = R(2, 1) * y + R(2, 2) * z + R(2, 0) * x;
-    const auto ahead = cz > Camera::kNearM;
-    const Pair qx = K(0, 0) * cx + K(0, 1) * cy + K(0, 2) * cz;
-    const Pair qy = K(1, 0) * cx + K(1, 1) * cy + K(1, 2) * cz;
-    const Pair qz = K(2, 1) * cy + K(2, 2) * cz + K(2, 0) * cx;
-    const Pair du = qx / qz - Pair{kp.uv[j].x(), kp.uv[k].x()};
-    const Pair dv = qy / qz - Pair{kp.uv[j].y(), kp.uv[k].y()};
-    const Pair d = pair_sqrt(du * du + dv * dv);
-    dist[j] = d[0];
-    dist[j + 1] = d[1];
-    front[j] = ahead[0];
-    front[j + 1] = ahead[1];
-  }
+  if (K(1, 0) == 0 && K(2, 0) == 0 && K(2, 1) == 0 && K(2, 2) == 1)
+    joint_distances<true>(joints, R, K, kp, dist, front);
+  else
+    joint_distances<false>(joints, R, K, kp, dist, front);
   double sum = 0.0, weight = 0.0;
   for (int j = 0; j < kNumJoints; ++j) {
     const double c = kp.confidence[j];
