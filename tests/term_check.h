@@ -173,6 +173,23 @@ inline void expect_incremental_equals_full(EnergyModel& model, const Problem& P,
       }
       ++checked;
     }
+    // Both directions at once: each value bit for bit its own local().
+    NodeValue w;
+    random_value(P, S, node, rng, &w);
+    const StateView other(S, P, node, w);
+    for (int t = 0; t < kNumTerms; ++t) {
+      double a = 0, b = 0;
+      model.term(t).local_pair(after, other, node, &a, &b);
+      ASSERT_EQ(a, model.term(t).local(after, node)) << model.term(t).name() << ", move " << m;
+      ASSERT_EQ(b, model.term(t).local(other, node)) << model.term(t).name() << ", move " << m;
+    }
+    double pair_a = 0, pair_b = 0;
+    model.local_pair(after, other, node, &pair_a, &pair_b);
+    ASSERT_EQ(pair_a, model.local(after, node)) << "model, move " << m;
+    ASSERT_EQ(pair_b, model.local(other, node)) << "model, move " << m;
+    model.local_pair(before, other, node, &pair_a, &pair_b);  // one of them the bound state
+    ASSERT_EQ(pair_a, model.local(before, node)) << "model, move " << m;
+    ASSERT_EQ(pair_b, model.local(other, node)) << "model, move " << m;
     const double model_change = model.local(after, node) - model.local(before, node);
     ASSERT_NEAR(model_change, model.total(after_full) - model.total(before),
                 1e-9 * std::max(1.0, std::abs(model.total(before))));

@@ -316,6 +316,35 @@ double CollisionTerm::local(const StateView& view, NodeId node) const {
   return sum;
 }
 
+void CollisionTerm::local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                               double* value_b) const {
+  const int e = entity_of(node);
+  if (e < 0) {
+    EnergyTerm::local_pair(a, b, node, value_a, value_b);
+    return;
+  }
+  const Bounds ba = entity_bounds(a, e), bb = entity_bounds(b, e);
+  auto finite = [](const Bounds& q) {
+    return std::isfinite(q.x0) && std::isfinite(q.y0) && std::isfinite(q.x1) && std::isfinite(q.y1);
+  };
+  if (!finite(ba) || !finite(bb)) {  // (a NaN would poison the union's min and max)
+    EnergyTerm::local_pair(a, b, node, value_a, value_b);
+    return;
+  }
+  double sa = outside_volume(a, e), sb = outside_volume(b, e);
+  const Bounds u{std::min(ba.x0, bb.x0), std::min(ba.y0, bb.y0), std::max(ba.x1, bb.x1), std::max(ba.y1, bb.y1)};
+  // The union's neighbours, ascending, are a superset of each view's: kept where the
+  // stored bounds meet that view's, they are each view's own, in local()'s order.
+  const int n = find_neighbours(u, e);
+  for (int k = 0; k < n; ++k) {
+    const int other = neighbours_[k];
+    if (meets(stored_bounds_[other], ba)) sa += pair_volume(a, e, other);
+    if (meets(stored_bounds_[other], bb)) sb += pair_volume(b, e, other);
+  }
+  *value_a = sa;
+  *value_b = sb;
+}
+
 void CollisionTerm::forget_dependents(const SceneState& state, NodeId node, std::uint8_t* fresh,
                                       int num_nodes) const {
   auto forget_every_entity = [&] {

@@ -32,6 +32,9 @@ class CollisionTerm final : public EnergyTerm {
   void bind(const Problem& problem, const SceneState& state) override;
   double value(const StateView& view) const override;
   double local(const StateView& view, NodeId node) const override;
+  // One neighbour query (the union of both views' bounds) for the two views.
+  void local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                  double* value_b) const override;
   bool reads(NodeId node) const override;
   void commit(const SceneState& state, NodeId node) override;
   // The entity itself, the layout (its local() sums every outside volume) and the

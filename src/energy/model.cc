@@ -101,6 +101,26 @@ double EnergyModel::local(const StateView& view, NodeId node) const {
   return sum;
 }
 
+void EnergyModel::local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                             double* value_b) const {
+  if (tracked_ && (a.shows(*tracked_) || b.shows(*tracked_))) {
+    *value_a = local(a, node);
+    *value_b = local(b, node);
+    return;
+  }
+  double sa = 0.0, sb = 0.0;
+  const int count = node_term_count_[node];
+  for (int k = 0; k < count; ++k) {
+    const int t = node_terms_[node][k];
+    double va, vb;
+    terms_[t]->local_pair(a, b, node, &va, &vb);
+    sa += weight_of_[t] * va;
+    sb += weight_of_[t] * vb;
+  }
+  *value_a = sa;
+  *value_b = sb;
+}
+
 void EnergyModel::commit(const SceneState& state, NodeId node) {
   // Every term says whose values change, the disabled ones too (cheap, and a term's
   // reads do not depend on its switch).

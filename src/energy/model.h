@@ -62,6 +62,10 @@ class EnergyModel {
   // itself (no node replaced) the value is cached per node until a commit of a node it
   // depends on: the sampler scores the moved node's current value on every proposal.
   double local(const StateView& view, NodeId node) const;
+  // local() of two views at once (each bit for bit its own local()): a move's two
+  // directions, scored with one walk over the node's terms.
+  void local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                  double* value_b) const;
   // Tells the terms that `node` of the bound state changed (every change of it must be
   // told, or the model rebound). With `local_after`, that value is what local() of the
   // node in `state` now is (the sampler computed it, scoring the accepted proposal):

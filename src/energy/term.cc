@@ -29,6 +29,23 @@ double FactorTerm::local(const StateView& view, NodeId node) const {
   return sum;
 }
 
+void FactorTerm::local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                            double* value_b) const {
+  // A view of the tracked state reads the cache: local() knows how.
+  if (node < 0 || node >= num_nodes_ || (tracked_ && (a.shows(*tracked_) || b.shows(*tracked_)))) {
+    EnergyTerm::local_pair(a, b, node, value_a, value_b);
+    return;
+  }
+  double sa = 0.0, sb = 0.0;
+  for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) {
+    const int f = adjacency_[k];
+    sa += factor_value(f, a);
+    sb += factor_value(f, b);
+  }
+  *value_a = sa;
+  *value_b = sb;
+}
+
 void FactorTerm::commit(const SceneState&, NodeId node) {
   if (!tracked_ || node < 0 || node >= num_nodes_) return;
   for (int k = adjacency_start_[node]; k < adjacency_start_[node + 1]; ++k) fresh_[adjacency_[k]] = 0;

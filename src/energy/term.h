@@ -29,6 +29,14 @@ class EnergyTerm {
   virtual double value(const StateView& view) const = 0;
   // Sum of the parts that read `node`.
   virtual double local(const StateView& view, NodeId node) const = 0;
+  // local() of two views at once, `a` and `b`, each equal (bit for bit) to its own
+  // local(): the sampler scores a move's two directions, and a term may share the work
+  // of finding the parts (which factors, which neighbours) between them.
+  virtual void local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                          double* value_b) const {
+    *value_a = local(a, node);
+    *value_b = local(b, node);
+  }
   // Whether any part reads `node`.
   virtual bool reads(NodeId node) const = 0;
   // Change of value() when `after` (which differs from `before` in node `node` only)
@@ -66,6 +74,9 @@ class FactorTerm : public EnergyTerm {
  public:
   double value(const StateView& view) const override;
   double local(const StateView& view, NodeId node) const override;
+  // One walk over the node's factors for both views (each factor scored on each).
+  void local_pair(const StateView& a, const StateView& b, NodeId node, double* value_a,
+                  double* value_b) const override;
   bool reads(NodeId node) const override;
   void commit(const SceneState& state, NodeId node) override;
   // The nodes of the factors that read `node`.

@@ -124,8 +124,9 @@ bool Sampler::step(double temperature, double step_scale) {
 
   const StateView before(*state_);
   const double e0 = model_.local(before, node);
-  const double e_plus = model_.local(StateView(*state_, problem_, node, plus_), node);
-  const double e_minus = model_.local(StateView(*state_, problem_, node, minus_), node);
+  double e_plus, e_minus;
+  model_.local_pair(StateView(*state_, problem_, node, plus_), StateView(*state_, problem_, node, minus_),
+                    node, &e_plus, &e_minus);
   const double d_plus = e_plus - e0, d_minus = e_minus - e0;
   const int sign = decide(temperature, d_plus, d_minus, [&](double dir) {
     copy_node_value(problem_, node, dir > 0 ? plus_ : minus_, &twice_);
