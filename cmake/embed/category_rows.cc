@@ -18,6 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "embed_common.h"
+
 namespace {
 
 using nlohmann::json;
@@ -45,18 +47,6 @@ std::string literal(const std::string& s) {
   return out + "\"";
 }
 
-// Shortest text that reads back as the same double.
-std::string number(const json& v, const std::string& path) {
-  if (!v.is_number()) fail(path, "expected a number");
-  const double x = v.get<double>();
-  char buf[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
-
 std::string strings(const json& e, const std::string& path, const char* key, const std::string& symbol,
                     std::ostream& defs, int* count) {
   *count = 0;
@@ -81,7 +71,7 @@ std::string size3(const json& e, const std::string& path, const char* key) {
   if (!it->is_array() || it->size() != 3) fail(path + "/" + key, "expected an array of 3 numbers");
   std::string out = "{";
   for (int i = 0; i < 3; ++i)
-    out += (i ? ", " : "") + number((*it)[i], path + "/" + key + "/" + std::to_string(i));
+    out += (i ? ", " : "") + embed::number((*it)[i], path + "/" + key + "/" + std::to_string(i));
   return out + "}";
 }
 
@@ -116,14 +106,14 @@ std::string source(const json& doc, const std::string& in) {
         defs << "const SupportRow " << support << "[] = {";
         for (const auto& [parent, p] : it->items()) {
           defs << (n_support ? ", " : "") << "{" << literal(parent) << ", "
-               << number(p, path + "/support_prior/" + parent) << "}";
+               << embed::number(p, path + "/support_prior/" + parent) << "}";
           ++n_support;
         }
         defs << "};\n";
       }
     }
     std::string seat = "1";
-    if (auto it = e.find("seat_height_fraction"); it != e.end()) seat = number(*it, path + "/seat_height_fraction");
+    if (auto it = e.find("seat_height_fraction"); it != e.end()) seat = embed::number(*it, path + "/seat_height_fraction");
     rows << "    {" << literal(name->get<std::string>()) << ", " << size3(e, path, "size_mean_m") << ", "
          << size3(e, path, "size_std_m") << ", " << (flag(e, path, "container") ? "true" : "false") << ", "
          << (flag(e, path, "small") ? "true" : "false") << ", " << seat << ", " << interactions << ", "
@@ -155,19 +145,6 @@ int main(int argc, char** argv) {
     std::cerr << "category_rows: " << in << ": " << e.what() << "\n";
     return 1;
   }
-  // Written whole to a temporary first, so a failed run leaves no half source behind.
-  const std::string tmp = out + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    o << text;
-    if (!o) {
-      std::cerr << "category_rows: cannot write " << tmp << "\n";
-      return 1;
-    }
-  }
-  if (std::rename(tmp.c_str(), out.c_str()) != 0) {
-    std::cerr << "category_rows: cannot write " << out << "\n";
-    return 1;
-  }
+  if (!embed::write_whole(out, text, "category_rows")) return 1;
   return 0;
 }

@@ -28,6 +28,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "embed_common.h"
+
 namespace {
 
 std::vector<std::string> split(const std::string& s) {
@@ -36,18 +38,6 @@ std::vector<std::string> split(const std::string& s) {
   for (std::string part; std::getline(in, part, ',');)
     if (!part.empty()) out.push_back(part);
   return out;
-}
-
-// Shortest text that reads back as the same double.
-std::string number(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_number()) throw std::runtime_error(where + ": expected a number");
-  const double x = v.get<double>();
-  char buf[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
 }
 
 // The definitions of SYMBOL_layer_* for the layers in `layers` (see the header).
@@ -76,10 +66,10 @@ std::string mlp_arrays(const nlohmann::json& layers, const std::string& key, con
       if (!w[r].is_array() || static_cast<int>(w[r].size()) != in)
         throw std::runtime_error(where + "/weights/" + std::to_string(r) + ": must have in entries");
       values << "\n";
-      for (int c = 0; c < in; ++c) values << number(w[r][c], where + "/weights") << ",";
+      for (int c = 0; c < in; ++c) values << embed::number(w[r][c], where + "/weights") << ",";
     }
     values << "\n";
-    for (int r = 0; r < out; ++r) values << number(b[r], where + "/bias") << ",";
+    for (int r = 0; r < out; ++r) values << embed::number(b[r], where + "/bias") << ",";
     previous_out = out;
   }
   std::ostringstream o;
@@ -147,28 +137,17 @@ int main(int argc, char** argv) {
     doc.erase(mlp_key);
   }
   const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(doc);
-  // Written whole to a temporary first, so a failed run leaves no half source behind.
-  const std::string tmp = out + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    o << "// Generated from " << in << " by cmake/embed/embed_json.cc; do not edit.\n"
-      << "#include <cstddef>\nnamespace holistic::embedded {\n"
-      << "extern const unsigned char " << symbol << "[];\n"
-      << "extern const std::size_t " << symbol << "_size;\n"
-      << "const unsigned char " << symbol << "[] = {";
-    for (std::size_t i = 0; i < bytes.size(); ++i) {
-      if (i % 24 == 0) o << "\n";
-      o << static_cast<unsigned>(bytes[i]) << ",";
-    }
-    o << "\n};\nconst std::size_t " << symbol << "_size = " << bytes.size() << ";\n" << arrays << "}\n";
-    if (!o) {
-      std::cerr << "embed_json: cannot write " << tmp << "\n";
-      return 1;
-    }
+  std::ostringstream o;
+  o << "// Generated from " << in << " by cmake/embed/embed_json.cc; do not edit.\n"
+    << "#include <cstddef>\nnamespace holistic::embedded {\n"
+    << "extern const unsigned char " << symbol << "[];\n"
+    << "extern const std::size_t " << symbol << "_size;\n"
+    << "const unsigned char " << symbol << "[] = {";
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    if (i % 24 == 0) o << "\n";
+    o << static_cast<unsigned>(bytes[i]) << ",";
   }
-  if (std::rename(tmp.c_str(), out.c_str()) != 0) {
-    std::cerr << "embed_json: cannot write " << out << "\n";
-    return 1;
-  }
+  o << "\n};\nconst std::size_t " << symbol << "_size = " << bytes.size() << ";\n" << arrays << "}\n";
+  if (!embed::write_whole(out, o.str(), "embed_json")) return 1;
   return 0;
 }
