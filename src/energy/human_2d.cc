@@ -23,7 +23,7 @@ inline Pair pair_sqrt(Pair x) {
 namespace {
 
 // The distances of the joints to their keypoints (pixels) and whether each is in front
-// of the near plane. `upper` is K's usual shape, rows 2 and 3 being (0, k11, k12) and
+// of the near plane. `upper` is K's usual shape, its second and third rows (0, k11, k12) and
 // (0, 0, 1): the products with those zeros and that one are left out, which changes no
 // distance of a finite joint (x + 0 y is x, up to the sign of a zero that the squares
 // drop).
