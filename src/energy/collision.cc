@@ -30,6 +30,15 @@ template <typename B>
 inline bool within(const B& b, const B& g) {
   return b.x0 >= g.x0 && b.y0 >= g.y0 && b.x1 <= g.x1 && b.y1 <= g.y1;
 }
+// The union of two bounds into *u; false when either holds a NaN (which would poison
+// the min and max: a NaN bound meets nothing, the union of it with another must not).
+template <typename B>
+inline bool union_of(const B& a, const B& b, B* u) {
+  auto has_nan = [](const B& q) { return q.x0 != q.x0 || q.y0 != q.y0 || q.x1 != q.x1 || q.y1 != q.y1; };
+  if (has_nan(a) || has_nan(b)) return false;
+  *u = B{std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+  return true;
+}
 template <typename B>
 inline B grown(const B& b) {
   return B{b.x0 - kListMarginM, b.y0 - kListMarginM, b.x1 + kListMarginM, b.y1 + kListMarginM};
@@ -324,15 +333,12 @@ void CollisionTerm::local_pair(const StateView& a, const StateView& b, NodeId no
     return;
   }
   const Bounds ba = entity_bounds(a, e), bb = entity_bounds(b, e);
-  auto finite = [](const Bounds& q) {
-    return std::isfinite(q.x0) && std::isfinite(q.y0) && std::isfinite(q.x1) && std::isfinite(q.y1);
-  };
-  if (!finite(ba) || !finite(bb)) {  // (a NaN would poison the union's min and max)
+  Bounds u;
+  if (!union_of(ba, bb, &u)) {
     EnergyTerm::local_pair(a, b, node, value_a, value_b);
     return;
   }
   double sa = outside_volume(a, e), sb = outside_volume(b, e);
-  const Bounds u{std::min(ba.x0, bb.x0), std::min(ba.y0, bb.y0), std::max(ba.x1, bb.x1), std::max(ba.y1, bb.y1)};
   // The union's neighbours, ascending, are a superset of each view's: kept where the
   // stored bounds meet that view's, they are each view's own, in local()'s order.
   const int n = find_neighbours(u, e);
@@ -361,13 +367,11 @@ void CollisionTerm::forget_dependents(const SceneState& state, NodeId node, std:
   fresh[node] = 0;
   // One query for the bounds before and after together (their union: a few entities
   // more than needed, forgotten needlessly, is harmless).
-  const Bounds a = stored_bounds_[e], b = entity_bounds(StateView(state), e);
-  auto has_nan = [](const Bounds& q) { return q.x0 != q.x0 || q.y0 != q.y0 || q.x1 != q.x1 || q.y1 != q.y1; };
-  if (has_nan(a) || has_nan(b)) {
+  Bounds u;
+  if (!union_of(stored_bounds_[e], entity_bounds(StateView(state), e), &u)) {
     forget_every_entity();
     return;
   }
-  const Bounds u{std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
   const int n = find_neighbours(u, e);
   for (int k = 0; k < n; ++k) fresh[kFirstObjectNode + neighbours_[k]] = 0;
 }
