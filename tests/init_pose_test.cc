@@ -168,6 +168,43 @@ TEST(LiftProblem, AnalyticJacobianMatchesNumeric) {
   EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), 1e-5 * (1 + numeric.cwiseAbs().maxCoeff()));
 }
 
+// The lift's normal matrix from the Jacobian's nonzeros: every nonzero of jacobian() is
+// in the pattern, the pattern and the search for nonzeros give the same bits, and both
+// equal the dense J^T J. One joint is put behind the camera, so its rows are zero.
+TEST(LiftProblem, NormalMatrixFromThePatternIsTheDenseProduct) {
+  const SkeletonModel m(posture_template(Posture::kSit, kNumActions));
+  Camera cam;
+  cam.K << 700, 0, 320, 0, 690, 240, 0, 0, 1;
+  cam.cam_from_world = cam_from_world_from_pitch_roll(-0.2, 0.03);
+  Rng rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    Keypoints2 kp;
+    for (int j = 0; j < kNumJoints; ++j) {
+      kp.uv[j] = Vec2(rng.uniform(100, 500), rng.uniform(50, 450));
+      kp.confidence[j] = rng.uniform() < 0.2 ? 0.0 : rng.uniform(0.3, 1.0);
+    }
+    const LiftProblem prob(m, kp, cam, LiftOptions{});
+    Eigen::VectorXd x = m.initial(Vec3(rng.uniform(-1, 1), rng.uniform(1.0, 6.0), -1.0), rng.uniform(-3, 3));
+    for (int i = 4; i < x.size(); ++i) x[i] = 0.5 * rng.normal();
+    if (trial % 4 == 0) x[1] = 0.05;  // the pelvis at the camera: some joints behind it
+    Eigen::MatrixXd J;
+    prob.jacobian(x, &J);
+    const JacobianPattern& p = prob.pattern();
+    ASSERT_EQ(static_cast<int>(p.row_start.size()), J.rows() + 1);
+    Eigen::MatrixXd outside = J;
+    for (int i = 0; i < J.rows(); ++i)
+      for (int k = p.row_start[i]; k < p.row_start[i + 1]; ++k) outside(i, p.cols[k]) = 0.0;
+    EXPECT_EQ(outside.cwiseAbs().maxCoeff(), 0.0) << "a nonzero outside the pattern, trial " << trial;
+    Eigen::MatrixXd with_pattern, searched;
+    normal_matrix(J, &p, &with_pattern);
+    normal_matrix(J, nullptr, &searched);
+    EXPECT_TRUE((with_pattern.array() == searched.array()).all()) << "trial " << trial;
+    const Eigen::MatrixXd dense = J.transpose() * J;
+    EXPECT_LE((with_pattern - dense).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + dense.cwiseAbs().maxCoeff()));
+    EXPECT_TRUE(with_pattern.isApprox(with_pattern.transpose(), 0.0));
+  }
+}
+
 TEST(Lift, PostureProbabilitiesByHand) {
   // sit 0.9 and sit_at 0.95 -> sit 0.95; stand 0.1; others 0; floor 0.05 each:
   // (1.0, 0.05, 0.15, 0.05, 0.05) / 1.3 in stand, walk, sit, bend, lie order... stand 0.15.

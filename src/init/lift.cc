@@ -70,17 +70,18 @@ Fit fit_posture(const SkeletonModel& model, const Joints3& tmpl, const LiftProbl
   rigid_lm.absolute_cost_tolerance = 1e-3;
   std::vector<Fit> rigid;
   Eigen::VectorXd full;
+  Eigen::VectorXd x_rigid;  // buffers of the two functions below, reused call to call
+  Eigen::MatrixXd j_all;
   const ResidualFunction rigid_f = [&](const Eigen::VectorXd& x4, Eigen::VectorXd* r) {
-    Eigen::VectorXd x = full;
-    x.head<4>() = x4;
-    prob.residuals(x, r);
+    x_rigid = full;
+    x_rigid.head<4>() = x4;
+    prob.residuals(x_rigid, r);
   };
   const JacobianFunction rigid_j = [&](const Eigen::VectorXd& x4, Eigen::MatrixXd* J) {
-    Eigen::VectorXd x = full;
-    x.head<4>() = x4;
-    Eigen::MatrixXd all;
-    prob.jacobian(x, &all);
-    *J = all.leftCols<4>();
+    x_rigid = full;
+    x_rigid.head<4>() = x4;
+    prob.jacobian(x_rigid, &j_all);
+    *J = j_all.leftCols<4>();
   };
   for (int k = 0; k < opt.yaw_starts; ++k) {
     const double yaw = wrap_angle(2.0 * kPi * k / opt.yaw_starts);
@@ -103,7 +104,7 @@ Fit fit_posture(const SkeletonModel& model, const Joints3& tmpl, const LiftProbl
   const JacobianFunction jf = [&](const Eigen::VectorXd& x, Eigen::MatrixXd* J) { prob.jacobian(x, J); };
   Fit best;
   for (const Fit* s : starts) {
-    const LmResult res = minimize_lm(f, s->x, full_lm, &jf);
+    const LmResult res = minimize_lm(f, s->x, full_lm, &jf, &prob.pattern());
     if (std::isfinite(res.cost) && res.cost < best.cost) best = {res.x, res.cost};
   }
   return best;
@@ -190,12 +191,30 @@ LiftProblem::LiftProblem(const SkeletonModel& model, const Keypoints2& kp, const
     hi = hi.cwiseMax(kp.uv[j]);
     centroid_ += kp.uv[j];
   }
-  if (joints_.empty()) return;
-  centroid_ /= static_cast<double>(joints_.size());
-  // The noise scales with the person's size in the image (detectors err in fractions
-  // of the body), with a floor of a pixel.
-  const double sigma = std::max(o.keypoint_sigma_rel * std::max((hi - lo).maxCoeff(), 1.0), 1.0);
-  for (int j : joints_) weight_.push_back(std::sqrt(std::min(kp.confidence[j], 1.0)) / sigma);
+  if (!joints_.empty()) {
+    centroid_ /= static_cast<double>(joints_.size());
+    // The noise scales with the person's size in the image (detectors err in fractions
+    // of the body), with a floor of a pixel.
+    const double sigma = std::max(o.keypoint_sigma_rel * std::max((hi - lo).maxCoeff(), 1.0), 1.0);
+    for (int j : joints_) weight_.push_back(std::sqrt(std::min(kp.confidence[j], 1.0)) / sigma);
+  }
+  auto end_row = [&] { pattern_.row_start.push_back(static_cast<int>(pattern_.cols.size())); };
+  for (int j : joints_) {
+    std::vector<int> cols = {0, 1, 2, 3};
+    for (int b = j; b > 0; b = kJointParent[b]) {
+      cols.push_back(4 + 2 * (b - 1));
+      cols.push_back(4 + 2 * (b - 1) + 1);
+    }
+    std::sort(cols.begin(), cols.end());
+    for (int row = 0; row < 2; ++row) {
+      pattern_.cols.insert(pattern_.cols.end(), cols.begin(), cols.end());
+      end_row();
+    }
+  }
+  for (int c = 4; c < SkeletonModel::kNumParams; ++c) {
+    pattern_.cols.push_back(c);
+    end_row();
+  }
 }
 
 void LiftProblem::residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const {

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "geometry/camera.h"
+#include "init/lift_solver.h"
 #include "init/pose_library.h"
 #include "scene/keypoints.h"
 
@@ -70,6 +71,8 @@ class LiftProblem {
   void residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const;
   // Analytic: chain rule through the projection, the yaw and the bone chain.
   void jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const;
+  // Where jacobian() can be nonzero (a row's root and the bones above its joint).
+  const JacobianPattern& pattern() const { return pattern_; }
   // Centroid and larger side of the observed keypoints' bounding box, pixels.
   const Vec2& centroid() const { return centroid_; }
   const std::vector<int>& joints() const { return joints_; }
@@ -83,6 +86,7 @@ class LiftProblem {
   std::vector<double> weight_;  // sqrt(confidence) / sigma_px
   Vec2 centroid_ = Vec2::Zero();
   double prior_sqrt_weight_ = 1.0;
+  JacobianPattern pattern_;
 };
 
 // Prior sigma (rad) of the bone ending at each joint (index 0 unused).

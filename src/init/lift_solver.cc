@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -25,8 +26,42 @@ Eigen::MatrixXd numeric_jacobian(const ResidualFunction& f, const Eigen::VectorX
   return J;
 }
 
+void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eigen::MatrixXd* A) {
+  const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+  A->setZero(n, n);
+  // Row by row over each row's nonzero entries: a pose lift's rows each read the root and
+  // the bones above one joint (or a single bone), about a quarter of the 36 columns, so
+  // this is a small part of a dense product's work.
+  std::vector<int> found;
+  if (!pattern) found.resize(n);
+  double* a_data = A->data();
+  for (int i = 0; i < m; ++i) {
+    const int* nz;
+    int k = 0;
+    if (pattern) {
+      nz = pattern->cols.data() + pattern->row_start[i];
+      k = pattern->row_start[i + 1] - pattern->row_start[i];
+    } else {
+      for (int c = 0; c < n; ++c) {
+        found[k] = c;
+        k += J(i, c) != 0.0;
+      }
+      nz = found.data();
+    }
+    for (int a = 0; a < k; ++a) {
+      const int ca = nz[a];
+      const double ja = J(i, ca);
+      double* col = a_data + static_cast<std::ptrdiff_t>(ca) * n;  // A(., ca) from row ca down
+      for (int b = a; b < k; ++b) col[nz[b]] += ja * J(i, nz[b]);
+    }
+  }
+  // One triangle was summed (rows >= columns); mirror it.
+  for (int c = 0; c < n; ++c)
+    for (int rr = c + 1; rr < n; ++rr) (*A)(c, rr) = (*A)(rr, c);
+}
+
 LmResult minimize_lm(const ResidualFunction& f, const Eigen::VectorXd& x0, const LmOptions& o,
-                     const JacobianFunction* jacobian) {
+                     const JacobianFunction* jacobian, const JacobianPattern* pattern) {
   LmResult out;
   out.x = x0;
   Eigen::VectorXd r;
@@ -34,8 +69,10 @@ LmResult minimize_lm(const ResidualFunction& f, const Eigen::VectorXd& x0, const
   out.cost = out.initial_cost = 0.5 * r.squaredNorm();
   double lambda = o.initial_lambda;
   bool need_jacobian = true;
-  Eigen::MatrixXd J, A;
-  Eigen::VectorXd g, x_new, r_new;
+  // Buffers kept across iterations: a fit runs a few dozen of them.
+  Eigen::MatrixXd J, A, H;
+  Eigen::VectorXd g, dx, x_new, r_new;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(x0.size());
   while (out.iterations < o.max_iterations) {
     if (need_jacobian) {
       if (jacobian) {
@@ -43,16 +80,17 @@ LmResult minimize_lm(const ResidualFunction& f, const Eigen::VectorXd& x0, const
       } else {
         J = numeric_jacobian(f, out.x, o.jacobian_step);
       }
-      A = J.transpose() * J;
-      g = J.transpose() * r;
+      normal_matrix(J, pattern, &A);
+      g.noalias() = J.transpose() * r;
       need_jacobian = false;
     }
     ++out.iterations;
     // Marquardt's scaling (damping proportional to the curvature of each parameter)
     // keeps metres and radians comparable; the floor keeps flat directions solvable.
-    Eigen::MatrixXd H = A;
+    H = A;
     for (int i = 0; i < H.rows(); ++i) H(i, i) += lambda * std::max(A(i, i), 1e-9);
-    const Eigen::VectorXd dx = H.ldlt().solve(-g);
+    ldlt.compute(H);
+    dx = ldlt.solve(-g);
     if (!dx.allFinite()) {
       lambda *= 10;
       if (lambda > o.max_lambda) break;

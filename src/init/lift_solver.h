@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -38,8 +39,22 @@ struct LmResult {
 Eigen::MatrixXd numeric_jacobian(const ResidualFunction& f, const Eigen::VectorXd& x,
                                  double relative_step = 1e-6);
 
-// `jacobian` null: central differences of f.
+// Where a Jacobian can be nonzero: row i's columns are cols[row_start[i] ..
+// row_start[i + 1]), ascending. Entries outside it must be zero.
+struct JacobianPattern {
+  std::vector<int> row_start{0};
+  std::vector<int> cols;
+};
+
+// A = J^T J summed over each row's nonzero entries (the lift's Jacobian is mostly zeros),
+// found by `pattern` or, null, by looking. Each entry is summed over the rows in order, as
+// the dense product sums it, and the zeros left out add nothing; so the result is the
+// dense product's, and the same with or without a pattern.
+void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eigen::MatrixXd* A);
+
+// `jacobian` null: central differences of f. `pattern`: the Jacobian's nonzeros, if known.
 LmResult minimize_lm(const ResidualFunction& f, const Eigen::VectorXd& x0,
-                     const LmOptions& options = {}, const JacobianFunction* jacobian = nullptr);
+                     const LmOptions& options = {}, const JacobianFunction* jacobian = nullptr,
+                     const JacobianPattern* pattern = nullptr);
 
 }  // namespace holistic
