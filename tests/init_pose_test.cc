@@ -166,6 +166,11 @@ TEST(LiftProblem, AnalyticJacobianMatchesNumeric) {
       numeric_jacobian([&](const Eigen::VectorXd& y, Eigen::VectorXd* r) { prob.residuals(y, r); }, x);
   ASSERT_EQ(analytic.rows(), numeric.rows());
   EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), 1e-5 * (1 + numeric.cwiseAbs().maxCoeff()));
+  // The rigid starts' four columns are the full Jacobian's, to the bit.
+  Eigen::MatrixXd root;
+  prob.jacobian(x, &root, /*root_only=*/true);
+  ASSERT_EQ(root.cols(), 4);
+  EXPECT_TRUE((root.array() == analytic.leftCols<4>().array()).all());
 }
 
 // The lift's normal matrix from the Jacobian's nonzeros: every nonzero of jacobian() is

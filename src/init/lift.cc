@@ -70,8 +70,7 @@ Fit fit_posture(const SkeletonModel& model, const Joints3& tmpl, const LiftProbl
   rigid_lm.absolute_cost_tolerance = 1e-3;
   std::vector<Fit> rigid;
   Eigen::VectorXd full;
-  Eigen::VectorXd x_rigid;  // buffers of the two functions below, reused call to call
-  Eigen::MatrixXd j_all;
+  Eigen::VectorXd x_rigid;  // the two functions' buffer, reused call to call
   const ResidualFunction rigid_f = [&](const Eigen::VectorXd& x4, Eigen::VectorXd* r) {
     x_rigid = full;
     x_rigid.head<4>() = x4;
@@ -80,8 +79,7 @@ Fit fit_posture(const SkeletonModel& model, const Joints3& tmpl, const LiftProbl
   const JacobianFunction rigid_j = [&](const Eigen::VectorXd& x4, Eigen::MatrixXd* J) {
     x_rigid = full;
     x_rigid.head<4>() = x4;
-    prob.jacobian(x_rigid, &j_all);
-    *J = j_all.leftCols<4>();
+    prob.jacobian(x_rigid, J, /*root_only=*/true);
   };
   for (int k = 0; k < opt.yaw_starts; ++k) {
     const double yaw = wrap_angle(2.0 * kPi * k / opt.yaw_starts);
@@ -238,12 +236,12 @@ void LiftProblem::residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const 
   }
 }
 
-void LiftProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const {
+void LiftProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J, bool root_only) const {
   const int n = observed();
-  J->setZero(num_residuals(), SkeletonModel::kNumParams);
+  J->setZero(num_residuals(), root_only ? 4 : SkeletonModel::kNumParams);
   const Joints3 local = model_.local_joints(x);
   std::array<Vec3, kNumJoints> d_da, d_db;
-  model_.direction_derivatives(x, &d_da, &d_db);
+  if (!root_only) model_.direction_derivatives(x, &d_da, &d_db);
   const double yaw = x[3], c = std::cos(yaw), s = std::sin(yaw);
   Mat3 rz, drz;
   rz << c, -s, 0, s, c, 0, 0, 0, 1;
@@ -261,6 +259,7 @@ void LiftProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const {
     const Eigen::Matrix<double, 2, 3> dpx_dw = weight_[i] * dpx_dh * kr;
     J->block<2, 3>(2 * i, 0) = dpx_dw;
     J->block<2, 1>(2 * i, 3) = dpx_dw * (drz * local[j]);
+    if (root_only) continue;
     const Eigen::Matrix<double, 2, 3> dpx_dl = dpx_dw * rz;
     for (int b = j; b > 0; b = kJointParent[b]) {  // the bones from the pelvis to j
       const double len = model_.bone_length(b);
@@ -268,6 +267,7 @@ void LiftProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const {
       J->block<2, 1>(2 * i, 4 + 2 * (b - 1) + 1) = dpx_dl * (len * d_db[b]);
     }
   }
+  if (root_only) return;
   for (int b = 0; b < SkeletonModel::kNumBones; ++b) {
     const double w = prior_sqrt_weight_ / kBoneSigma[b + 1];
     (*J)(2 * n + 2 * b, 4 + 2 * b) = w;

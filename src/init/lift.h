@@ -69,8 +69,9 @@ class LiftProblem {
   int observed() const { return static_cast<int>(joints_.size()); }
   int num_residuals() const { return 2 * observed() + 2 * SkeletonModel::kNumBones; }
   void residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const;
-  // Analytic: chain rule through the projection, the yaw and the bone chain.
-  void jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const;
+  // Analytic: chain rule through the projection, the yaw and the bone chain. root_only:
+  // the first four columns alone (pelvis and yaw), for the rigid starts.
+  void jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J, bool root_only = false) const;
   // Where jacobian() can be nonzero (a row's root and the bones above its joint).
   const JacobianPattern& pattern() const { return pattern_; }
   // Centroid and larger side of the observed keypoints' bounding box, pixels.
