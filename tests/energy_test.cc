@@ -115,6 +115,23 @@ TEST(CollisionTerm, HandComputedOverlapAndOutside) {
   EXPECT_NEAR(term.pair_volume(StateView(s.S), 0, 1), overlap, 1e-12);
 }
 
+// An object the floor supports meets the floor through its support edge alone: sunk
+// 0.1 m into the floor it has no volume outside the room; without that edge (or for the
+// cube, whose parent is the table) the part below the floor counts.
+TEST(CollisionTerm, TheFloorOnlyHoldsWhatItDoesNotSupport) {
+  TwoObjects s;
+  s.S.objects[0].center.z() -= 0.1;              // the table 0.1 m into the floor
+  s.S.objects[1].center = Vec3(-1.0, 3, -1.4);   // the cube off the table, half into the floor
+  CollisionTerm term;
+  term.bind(s.P, s.S);
+  const StateView view(s.S);
+  EXPECT_EQ(term.outside_volume(view, 0), 0.0);
+  EXPECT_NEAR(term.outside_volume(view, 1), 0.4 * 0.4 * 0.2, 1e-12);
+  s.P.support = {{s.P.object_node(1), ParentKind::kObject, 0}};  // the table on nothing
+  term.bind(s.P, s.S);
+  EXPECT_NEAR(term.outside_volume(view, 0), 1.0 * 1.0 * 0.1, 1e-12);
+}
+
 TEST(CollisionTerm, ContainersAndInteractingPairsAreExempt) {
   TwoObjects s;
   s.S.objects[1].center = s.S.objects[0].center;  // cube inside the table

@@ -283,8 +283,15 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   // one model (CameraInitOptions::same_category_correlation, 2026-12-25; these rooms'
   // objects of a category are all of its mean size) init reaches 0.379 and 0.158 m, run
   // over three seeds 0.383 and 0.153 m; with the tilt move on (2026-12-25) run 0.396 and
-  // 0.146 m, where at commit d954efa the move let these right cameras drift.
-  EXPECT_GT(b.iou3d, a.iou3d - 0.005);
+  // 0.146 m, where at commit d954efa the move let these right cameras drift. Since the
+  // floor holds only the objects it does not support (collision.h, 2026-12-25) run ends
+  // at 0.374 and 0.151 m: on these rooms of exact boxes resting on init's exact floor the
+  // floor's wall kept them there, and without it they drift by a few centimetres; on the
+  // real frames, where neither is exact, the same change gains 0.008-0.018 3D IoU and
+  // 9-22 mm of depth (docs/benchmark.md), and the 200 generated scenes of either world
+  // move by no more than 0.3 points. Known shortfall, strict:
+  EXPECT_GT(b.iou3d, a.iou3d - 0.01);
+  EXPECT_LT(b.iou3d, a.iou3d) << "run keeps init's 3D IoU on exact boxes again: hold it to a.iou3d - 0.005";
   EXPECT_LT(b.depth, a.depth + 0.005);
 }
 

@@ -72,19 +72,20 @@ TEST(RealBench, PerturbedStartImproves3dOnEveryRecording) {
   for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd", "all"}) {
     const RealMetrics& start = group(p, g)[kInitialState];
     const RealMetrics& full = group(p, g)[kFullModel];
-    // Measured (2026-12-25, with the tilt move): Scene04 0.333 -> 0.528, Scene13 0.209 ->
-    // 0.398, SUN RGB-D 0.349 -> 0.433; depth 0.282 -> 0.206, 0.292 -> 0.213, 0.262 ->
-    // 0.224 m (without the tilt move 0.410 over all, depth 0.236 m).
+    // Measured (2026-12-25, the floor holding only what it does not support): Scene04
+    // 0.333 -> 0.545, Scene13 0.209 -> 0.423, SUN RGB-D 0.349 -> 0.434; depth 0.282 ->
+    // 0.198, 0.292 -> 0.202, 0.262 -> 0.220 m (the floor holding every object: 0.528,
+    // 0.398, 0.433; 0.206, 0.213, 0.224 m).
     EXPECT_GT(full.iou3d, start.iou3d + 0.07) << g;
     EXPECT_LT(full.depth_m, start.depth_m - 0.02) << g;
     EXPECT_GT(full.iou2d, start.iou2d + 0.25) << g;
   }
-  for (const std::string g : {"i3db/Scene04", "i3db/Scene13"})  // 0.386 -> 0.172, 0.381 -> 0.140 m
+  for (const std::string g : {"i3db/Scene04", "i3db/Scene13"})  // 0.386 -> 0.156, 0.381 -> 0.124 m
     EXPECT_LT(group(p, g)[kFullModel].pose3d_m, group(p, g)[kInitialState].pose3d_m - 0.15) << g;
   // Physics helps the objects (3D IoU 0.425 without, depth 0.233 m) and Scene13's people
-  // (0.145 m without, 0.140 with). Scene04's skeletons stand 0.5-0.7 m above its
+  // (0.145 m without, 0.124 with). Scene04's skeletons stand 0.5-0.7 m above its
   // furniture's floor (../shared/data/README.md): one floor costs its pose (0.136 m
-  // without, 0.172 with; see PerturbedOverSixNoiseSeeds).
+  // without, 0.156 with).
   const auto& all = group(p, "all");
   EXPECT_GT(all[kFullModel].iou3d, all[kWithoutPhysics].iou3d + 0.02);
   EXPECT_LT(all[kFullModel].depth_m, all[kWithoutPhysics].depth_m - 0.01);
@@ -108,30 +109,35 @@ TEST(RealBench, AdultScaledI3dbPeopleImproveAndLandAtTheirDepth) {
   const auto& o = group(route("observations", r), "all");
   EXPECT_LT(std::abs(o[kFullModel].root_depth_bias_m), 0.15);
   EXPECT_LT(o[kFullModel].pose3d_m, o[kInitialState].pose3d_m);  // 0.388 -> 0.371
-  // 3D IoU from 2D alone: a tie (0.227 -> 0.227), see the next test.
-  EXPECT_LT(std::abs(o[kFullModel].iou3d - o[kInitialState].iou3d), 0.01);
+  // 3D IoU from 2D alone: 0.227 -> 0.244 (a tie, 0.227, while the floor held every object).
+  EXPECT_GT(o[kFullModel].iou3d, o[kInitialState].iou3d + 0.01);
 }
 
 // Noise seed 1, the default run's figures (docs/benchmark.md): start 0.269 / 0.286 m /
-// 0.397 m (3D IoU, depth, pose) -> 0.461 / 0.211 m / 0.178 m; before the tilt move 0.410
-// / 0.237 m / 0.242 m. Every recording's 3D IoU and 2D fit rise.
+// 0.397 m (3D IoU, depth, pose) -> 0.475 / 0.201 m / 0.143 m; with the floor holding every
+// object 0.461 / 0.211 m / 0.178 m, before the tilt move 0.410 / 0.237 m / 0.242 m. Every
+// recording's 3D IoU and 2D fit rise: the i3DB recordings' 3D IoU by 0.23 (0.286 ->
+// 0.520, 0.207 -> 0.436), SUN RGB-D's four photos by 0.055 at this seed (0.403 -> 0.458;
+// 0.479 with the floor holding every object; over six seeds 0.349 -> 0.434 either way,
+// PerturbedStartImproves3dOnEveryRecording).
 TEST(RealBench, PerturbedSeedOne) {
   HOLISTIC_REQUIRE_SHARED();
   const RealRoute& p = route("perturbed");
   for (const std::string g : {"i3db/Scene04", "i3db/Scene13", "sunrgbd"}) {
-    EXPECT_GT(group(p, g)[kFullModel].iou3d, group(p, g)[kInitialState].iou3d + 0.07) << g;
+    const double gain = g == "sunrgbd" ? 0.05 : 0.2;
+    EXPECT_GT(group(p, g)[kFullModel].iou3d, group(p, g)[kInitialState].iou3d + gain) << g;
     EXPECT_GT(group(p, g)[kFullModel].iou2d, group(p, g)[kInitialState].iou2d + 0.25) << g;
   }
   const RealMetrics &start = group(p, "all")[kInitialState], &full = group(p, "all")[kFullModel];
   EXPECT_GT(full.iou3d, 0.45);
   EXPECT_LT(full.depth_m, start.depth_m - 0.05);
   EXPECT_LT(full.pose3d_m, start.pose3d_m - 0.15);
-  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.42 -> 0.73 (1.47 without the tilt move)
+  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.42 -> 0.45 (1.47 without the tilt move)
 }
 
-// Noise seed 1 against w/o HOI: the full model has the better pose (0.178 against 0.203
-// m); w/o HOI leads 3D IoU by 0.003 (0.464 / 0.461) and depth (0.206 / 0.211 m), strict.
-// Before the tilt move the full model led both at this seed (0.410 / 0.405).
+// Noise seed 1 against w/o HOI: the full model has the better pose (0.143 against 0.183
+// m); w/o HOI leads 3D IoU by 0.002 (0.477 / 0.475), strict; depth a tie (0.201 m). Before
+// the tilt move the full model led both at this seed (0.410 / 0.405).
 TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed"), "all");
@@ -140,11 +146,12 @@ TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
   EXPECT_GT(all[kWithoutHoi].iou3d, all[kFullModel].iou3d) << "the full model now leads at seed 1: make it strict";
 }
 
-// Six seeds: the full model beats the start and w/o physics on 3D IoU and depth (0.459 /
-// 0.212 m against 0.425 / 0.233 m; the start 0.282 / 0.284 m) and w/o HOI on the pose
-// (0.156 against 0.166 m), ties w/o HOI on 3D IoU (0.4588 / 0.4587) and depth (0.212 /
-// 0.211 m); known shortfall, strict: w/o physics has the better pose (0.141 m;
-// Scene04's, docs/benchmark.md).
+// Six seeds: the full model beats the start and w/o physics on 3D IoU, depth and pose
+// (0.477 / 0.203 m / 0.140 m against 0.425 / 0.233 m / 0.141 m; the start 0.282 / 0.284
+// m / 0.384 m) and ties w/o HOI on 3D IoU (0.481) and depth (0.200 m). Known shortfall,
+// strict: w/o HOI has the better pose (0.135 m). While the floor held every object
+// (docs/benchmark.md, 2026-12-25) the full model had 0.459 / 0.212 m / 0.156 m: behind
+// w/o physics on the pose (0.141 m), ahead of w/o HOI (0.166 m).
 TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed", six_seeds()), "all");
@@ -158,26 +165,30 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_LT(full.depth_m, no_physics.depth_m - 0.01);
   EXPECT_LT(std::abs(no_hoi.iou3d - full.iou3d), 0.005);
   EXPECT_LT(std::abs(no_hoi.depth_m - full.depth_m), 0.005);
-  EXPECT_LT(full.pose3d_m, no_hoi.pose3d_m - 0.005);
-  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.37 -> 0.67 (1.51 without the tilt move)
-  EXPECT_LT(full.pose3d_m - no_physics.pose3d_m, 0.03);
-  EXPECT_GT(full.pose3d_m, no_physics.pose3d_m) << "physics now helps the pose over six seeds: make it strict";
+  EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.37 -> 0.46 (1.51 without the tilt move)
+  EXPECT_LT(full.pose3d_m, no_physics.pose3d_m);
+  EXPECT_LT(full.pose3d_m - no_hoi.pose3d_m, 0.01);
+  EXPECT_GT(full.pose3d_m, no_hoi.pose3d_m) << "the interactions help the pose again over six seeds: make it strict";
 }
 
 // The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
-// couch 24, a Scene13 chair 6). The full model places the sitters better on both routes
-// (perturbed 0.194 -> 0.161 m, from 2D 0.400 -> 0.305 m) and from 2D the seat too (3D
-// IoU 0.437 -> 0.449); known shortfall, strict: from a perturbed start it gives up the
-// seat's (0.566 -> 0.511): Scene04's sitters sit up to 0.28 m in front of the couch's
-// centre line, and the sit prior pulls the couch (its centre 0.14 -> 0.28 m off in
-// 00044) and turns it (3 -> 14 degrees in 00062) toward them (docs/benchmark.md).
+// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.401
+// -> 0.319 m) and the seat too (3D IoU 0.436 -> 0.453). Known shortfalls, strict: from a
+// perturbed start it gives up the seat's 3D IoU (0.593 -> 0.537): Scene04's sitters sit
+// up to 0.28 m in front of the couch's centre line, and the sit prior pulls the couch
+// (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14 degrees in 00062)
+// toward them (docs/benchmark.md); and the sitters' pose (0.152 -> 0.164 m), which it
+// improved while the floor held every object (0.194 -> 0.161 m: w/o HOI's sitters gained
+// the most when it stopped).
 TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& p = group(route("perturbed", six_seeds()), "all");
   const auto& o = group(route("observations", six_seeds()), "all");
   EXPECT_EQ(p[kFullModel].type_count[kSit], 30);
   EXPECT_EQ(p[kFullModel].type_count[kSitAt], 0);
-  EXPECT_LT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit] - 0.02);
+  EXPECT_LT(p[kFullModel].type_pose3d_m[kSit] - p[kWithoutHoi].type_pose3d_m[kSit], 0.025);
+  EXPECT_GT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit])
+      << "the interactions place the sitters better again from a perturbed start: make it strict";
   EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.05);
   EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit]);
   EXPECT_LT(p[kWithoutHoi].type_iou3d[kSit] - p[kFullModel].type_iou3d[kSit], 0.1);
@@ -188,18 +199,18 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_EQ(j["routes"]["perturbed"]["all"]["full"]["by_interaction"]["sit"]["n"], 30);
 }
 
-// From 2D alone over six noise seeds: run at or above init on 3D IoU (0.216 -> 0.221) and
-// the pose (0.466 -> 0.387 m), its depth a tie (0.466 -> 0.465 m), the camera within 3
-// degrees, the full model ahead of w/o physics on 3D IoU and depth and of both ablations
-// on the pose; known shortfalls, strict: people +0.191 m too far (init +0.350), w/o HOI's
-// 3D IoU 0.223 against 0.221.
+// From 2D alone over six noise seeds: run above init on 3D IoU (0.216 -> 0.229), depth
+// (0.466 -> 0.441 m) and the pose (0.466 -> 0.379 m), the camera within 3 degrees, the
+// full model ahead of w/o physics on 3D IoU and depth and of both ablations on the pose
+// (w/o HOI's 3D IoU a tie, 0.229); known shortfall, strict: people +0.187 m too far (init
+// +0.350). While the floor held every object: 0.221, 0.463 m, 0.381 m, +0.189 m.
 TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("observations", six_seeds()), "all");
   const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
   const RealMetrics &no_hoi = all[kWithoutHoi], &no_physics = all[kWithoutPhysics];
-  EXPECT_GT(run.iou3d, init.iou3d + 0.002);
-  EXPECT_LT(run.depth_m, init.depth_m + 0.003);
+  EXPECT_GT(run.iou3d, init.iou3d + 0.008);
+  EXPECT_LT(run.depth_m, init.depth_m - 0.015);
   EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.05);
   EXPECT_LT(run.pitch_err_deg, 3.0);
   EXPECT_LT(run.roll_err_deg, 3.0);
@@ -212,21 +223,21 @@ TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
   EXPECT_GT(run.root_depth_bias_m, 0.1) << "people from 2D now within 0.1 m over six seeds: make it strict";
 }
 
-// From 2D alone, run is at least as good as init on depth and both pose errors (3D IoU:
-// a tie, below), the camera within 3 degrees, and the full model beats the ablations.
+// From 2D alone, run is better than init on 3D IoU, depth and both pose errors, the
+// camera within 3 degrees, and the full model beats the ablations.
 TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("observations"), "all");
   const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
-  // With the stature prior measured on real skeletons run gains object 3D IoU from 2D
-  // alone (0.224 -> 0.229, 0.233 before the tilt move; with an adult's, a tie: 0.207 ->
-  // 0.209).
-  EXPECT_GT(run.iou3d, init.iou3d + 0.005);
-  EXPECT_LE(run.depth_m, init.depth_m);     // 0.4317 -> 0.4315 m (0.428 before the tilt move)
-  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.287 m
+  // Object 3D IoU from 2D alone 0.224 -> 0.241 and depth 0.432 -> 0.387 m (while the
+  // floor held every object 0.229 and 0.4315 m; with an adult's stature prior, a tie:
+  // 0.207 -> 0.209).
+  EXPECT_GT(run.iou3d, init.iou3d + 0.01);
+  EXPECT_LT(run.depth_m, init.depth_m - 0.02);
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.291 m
   EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.1 px
-  EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.99
-  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.45
+  EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.96
+  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.48
   EXPECT_GT(init.iou3d, 0.19);  // the camera init (robust scale 1 spread): 0.157 before
   // A category's objects weigh as one model in the camera (2026-12-25): height error
   // 0.160 m, 0.192 with each object counted on its own.
@@ -234,8 +245,8 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
-  // Known shortfalls, strict: run gives up 1.7 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.893); people stand +0.068 m too far at this seed (+0.189 over six; init
+  // Known shortfalls, strict: run gives up 1.4 points of 2D IoU to the priors and physics
+  // (0.907 -> 0.893); people stand +0.087 m too far at this seed (+0.187 over six; init
   // +0.271; +0.109 with each object counted on its own in the camera, +0.399 with an
   // adult's stature prior), as the camera is placed 0.13 m too high: i3DB's furniture
   // stands 0.87 of SUN RGB-D's heights over the floor its walkers give (docs/benchmark.md).

@@ -72,6 +72,13 @@ void CollisionTerm::bind(const Problem& problem, const SceneState& state) {
     }
   }
 
+  on_floor_.assign(num_entities_, 0);
+  for (const SupportEdge& e : problem.support) {
+    if (e.parent != ParentKind::kFloor) continue;
+    const int entity = entity_of(e.child);
+    if (entity >= 0 && entity < no) on_floor_[entity] = 1;
+  }
+
   const StateView view(state);
   plain_value_ = num_entities_ <= kPlainValueMaxEntities;
   stored_bounds_.assign(num_entities_, Bounds{0, 0, 0, 0});
@@ -163,6 +170,14 @@ void CollisionTerm::remove(int e) {
   }
 }
 
+YawBox CollisionTerm::without_floor(const YawBox& room) {
+  YawBox r = room;
+  const double drop = kBelowFloorM;
+  r.size.z() += drop;
+  r.center.z() -= 0.5 * drop;
+  return r;
+}
+
 int CollisionTerm::entity_of(NodeId node) const {
   if (problem_->is_object_node(node)) return problem_->object_index(node);
   if (problem_->is_human_node(node)) return problem_->num_objects() + problem_->human_index(node);
@@ -179,9 +194,10 @@ double CollisionTerm::pair_volume(const StateView& view, int a, int b) const {
 
 double CollisionTerm::outside_volume(const StateView& view, int e) const {
   const int no = problem_->num_objects();
-  if (e < no) return volume_outside(view.object(e), view.layout());
+  // What the floor supports meets the floor through its support edge alone (collision.h).
+  const YawBox room = on_floor_[e] ? without_floor(view.layout()) : view.layout();
+  if (e < no) return volume_outside(view.object(e), room);
   const HumanGeometry& h = view.human(e - no);
-  const YawBox& room = view.layout();
   // The whole body well inside the room (the usual case): no part can be outside.
   if (h.bottom_z >= room.bottom_z() && h.top_z <= room.top_z()) {
     double c, s;

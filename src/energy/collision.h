@@ -1,10 +1,20 @@
 // Collision energy (paper eq. 3), in m^3:
-//   sum over objects and humans of their volume outside the room
+//   sum over objects and humans of their volume outside the room (below its floor not
+//   for the objects the floor supports)
 // + sum over object-human pairs not linked by an interaction of their overlap volume
 // + sum over object pairs where neither can be a container of their overlap volume.
 // A human's volume is its five body boxes (human_volume.h); a person's overlap with an
 // object counts Problem::human_collision_fraction of its volume (the boxes are a rough
 // envelope of a body that leans over tables and reaches into shelves).
+//
+// An object on the floor (a support edge to the floor) meets the floor through that edge
+// alone, which holds its bottom on the floor from both sides: counting its volume below
+// the floor as well made the floor a wall as stiff as the object is wide, which held
+// every floor move and tilt of the scene against the widest resting box (on the
+// real-data benchmark over six noise seeds, from a perturbed start: 3D IoU 0.459 ->
+// 0.477, depth 0.212 -> 0.203 m; from 2D: 0.221 -> 0.229, 0.463 -> 0.441 m;
+// docs/benchmark.md). Walls and ceiling hold it as before, and people keep the floor
+// too: their body boxes start at the ankles, so theirs is a small backstop, not a wall.
 //
 // local() finds the overlapping neighbours of the moved node from a list kept per entity
 // (the Verlet lists of molecular dynamics): each entity has its bounds grown by a margin,
@@ -62,6 +72,9 @@ class CollisionTerm final : public EnergyTerm {
   // grid's) meet `b`, and, when `stored_too`, whose stored bounds meet it as well.
   int grid_query(const Bounds& b, int entity, bool stored_too) const;
   int entity_of(NodeId node) const;
+  // `room` reaching kBelowFloorM below its floor: its walls and ceiling alone.
+  static YawBox without_floor(const YawBox& room);
+  static constexpr double kBelowFloorM = 1000.0;
   // Writes into neighbours_, in ascending order, the entities other than `entity` whose
   // stored bounds meet `b`; returns how many.
   int find_neighbours(const Bounds& b, int entity) const;
@@ -69,6 +82,7 @@ class CollisionTerm final : public EnergyTerm {
   const Problem* problem_ = nullptr;
   int num_entities_ = 0;
   std::vector<std::uint8_t> exempt_;  // num_entities^2: 1 when the pair is not penalised
+  std::vector<std::uint8_t> on_floor_;  // per entity: 1 for an object a support edge puts on the floor
   bool plain_value_ = false;  // few entities: value() sums every pair, no sweep
   // Grid over the floor plane.
   double origin_x_ = 0, origin_y_ = 0, cell_m_ = 1.0, inv_cell_m_ = 1.0;
