@@ -32,8 +32,14 @@ void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eig
   // Row by row over each row's nonzero entries: a pose lift's rows each read the root and
   // the bones above one joint (or a single bone), about a quarter of the 36 columns, so
   // this is a small part of a dense product's work.
-  std::vector<int> found;
-  if (!pattern) found.resize(n);
+  // The columns found in a row without a pattern (on the stack for the lift's sizes).
+  int found_small[64];
+  std::vector<int> found_large;
+  int* found = found_small;
+  if (!pattern && n > 64) {
+    found_large.resize(n);
+    found = found_large.data();
+  }
   double* a_data = A->data();
   for (int i = 0; i < m; ++i) {
     const int* nz;
@@ -46,7 +52,7 @@ void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eig
         found[k] = c;
         k += J(i, c) != 0.0;
       }
-      nz = found.data();
+      nz = found;
     }
     for (int a = 0; a < k; ++a) {
       const int ca = nz[a];
