@@ -194,9 +194,12 @@ double CollisionTerm::pair_volume(const StateView& view, int a, int b) const {
 
 double CollisionTerm::outside_volume(const StateView& view, int e) const {
   const int no = problem_->num_objects();
-  // What the floor supports meets the floor through its support edge alone (collision.h).
-  const YawBox room = on_floor_[e] ? without_floor(view.layout()) : view.layout();
-  if (e < no) return volume_outside(view.object(e), room);
+  const YawBox& room = view.layout();
+  if (e < no) {
+    // What the floor supports meets the floor through its support edge alone (collision.h).
+    if (on_floor_[e]) return volume_outside(view.object(e), without_floor(room));
+    return volume_outside(view.object(e), room);
+  }
   const HumanGeometry& h = view.human(e - no);
   // The whole body well inside the room (the usual case): no part can be outside.
   if (h.bottom_z >= room.bottom_z() && h.top_z <= room.top_z()) {
