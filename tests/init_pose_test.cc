@@ -204,6 +204,13 @@ TEST(LiftProblem, NormalMatrixFromThePatternIsTheDenseProduct) {
     normal_matrix(J, &p, &with_pattern);
     normal_matrix(J, nullptr, &searched);
     EXPECT_TRUE((with_pattern.array() == searched.array()).all()) << "trial " << trial;
+    // A pattern of another shape is not used: the result is the searched one.
+    JacobianPattern wrong;
+    wrong.cols = {0};
+    wrong.row_start = {0, 1};
+    Eigen::MatrixXd with_wrong;
+    normal_matrix(J, &wrong, &with_wrong);
+    EXPECT_TRUE((with_wrong.array() == searched.array()).all()) << "trial " << trial;
     const Eigen::MatrixXd dense = J.transpose() * J;
     EXPECT_LE((with_pattern - dense).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + dense.cwiseAbs().maxCoeff()));
     EXPECT_TRUE(with_pattern.isApprox(with_pattern.transpose(), 0.0));

@@ -172,9 +172,8 @@ void CollisionTerm::remove(int e) {
 
 YawBox CollisionTerm::without_floor(const YawBox& room) {
   YawBox r = room;
-  const double drop = kBelowFloorM;
-  r.size.z() += drop;
-  r.center.z() -= 0.5 * drop;
+  r.size.z() += kBelowFloorM;
+  r.center.z() -= 0.5 * kBelowFloorM;
   return r;
 }
 

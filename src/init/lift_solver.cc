@@ -28,6 +28,8 @@ Eigen::MatrixXd numeric_jacobian(const ResidualFunction& f, const Eigen::VectorX
 
 void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eigen::MatrixXd* A) {
   const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+  // A pattern of another shape than J's says nothing about it: look instead.
+  if (pattern && static_cast<int>(pattern->row_start.size()) != m + 1) pattern = nullptr;
   A->setZero(n, n);
   // Row by row over each row's nonzero entries: a pose lift's rows each read the root and
   // the bones above one joint (or a single bone), about a quarter of the 36 columns, so

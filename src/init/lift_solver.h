@@ -47,9 +47,10 @@ struct JacobianPattern {
 };
 
 // A = J^T J summed over each row's nonzero entries (the lift's Jacobian is mostly zeros),
-// found by `pattern` or, null, by looking. Each entry is summed over the rows in order, as
-// the dense product sums it, and the zeros left out add nothing; so the result is the
-// dense product's, and the same with or without a pattern.
+// found by `pattern` or, when it is null or not of J's rows, by looking. Each entry is
+// summed over the rows in order, as the dense product sums it, and the zeros left out
+// add nothing; so the result is the dense product's, and the same with or without a
+// pattern.
 void normal_matrix(const Eigen::MatrixXd& J, const JacobianPattern* pattern, Eigen::MatrixXd* A);
 
 // `jacobian` null: central differences of f. `pattern`: the Jacobian's nonzeros, if known.
