@@ -284,6 +284,38 @@ TEST(HumanInit, PinholeAnchorByHand) {
   EXPECT_EQ(s.humans[0].actions.at("stand"), 1.0);  // kept
 }
 
+// Init detects the actions ahead of the camera (which reads the postures they imply);
+// what it detects there is what init_humans would have, and the report still says so.
+TEST(HumanInit, ActionsDetectedAheadAreTheOnesInitWouldDetect) {
+  if (!ActionDetector::builtin().ready()) GTEST_SKIP() << "the action detector has no weights";
+  Scene a = one_person(pose_template(false, kNumActions), Vec3(0, 4, -1.5 + kStandingPelvisHeightM), -M_PI / 2,
+                       test_camera(-0.1));
+  a.humans[0].actions.clear();
+  SceneHuman given = a.humans[0], sparse = a.humans[0];
+  given.id = "given";
+  given.actions = {{"sit", 1.0}};
+  sparse.id = "sparse";
+  for (int j = 3; j < kNumJoints; ++j) sparse.keypoints.confidence[j] = 0;
+  a.humans.push_back(given);
+  a.humans.push_back(sparse);
+  Scene b = a;
+  const HumanInitOptions o;
+  const std::vector<bool> detected = detect_missing_actions(&b, o);
+  ASSERT_EQ(detected, (std::vector<bool>{true, false, false}));
+  EXPECT_FALSE(b.humans[0].actions.empty());
+  EXPECT_EQ(b.humans[1].actions, given.actions);  // given: kept
+  EXPECT_TRUE(b.humans[2].actions.empty());       // too few keypoints to lift: left alone
+  const HumanInitReport ra = init_humans(&a, -1.5, o), rb = init_humans(&b, -1.5, o, &detected);
+  EXPECT_EQ(a.humans[0].actions, b.humans[0].actions);
+  ASSERT_TRUE(a.humans[0].pose && b.humans[0].pose);
+  EXPECT_EQ(a.humans[0].pose->pelvis_in_world, b.humans[0].pose->pelvis_in_world);
+  ASSERT_EQ(ra.people.size(), 3u);
+  ASSERT_EQ(rb.people.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(ra.people[k].actions_detected, rb.people[k].actions_detected) << k;
+  EXPECT_TRUE(rb.people[0].actions_detected);
+  EXPECT_FALSE(rb.people[1].actions_detected);
+}
+
 TEST(HumanInit, OptionsValidate) {
   HumanInitOptions o;
   std::string e;

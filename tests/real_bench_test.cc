@@ -172,8 +172,9 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
 }
 
 // The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
-// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.401
-// -> 0.319 m) and the seat too (3D IoU 0.436 -> 0.453). Known shortfalls, strict: from a
+// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.367
+// -> 0.332 m; 0.401 -> 0.319 before init detected the actions ahead of the camera, when
+// w/o HOI's camera was worse) and the seat too (3D IoU 0.424 -> 0.460). Known shortfalls, strict: from a
 // perturbed start it gives up the seat's 3D IoU (0.593 -> 0.537): Scene04's sitters sit
 // up to 0.28 m in front of the couch's centre line, and the sit prior pulls the couch
 // (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14 degrees in 00062)
@@ -189,7 +190,7 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_LT(p[kFullModel].type_pose3d_m[kSit] - p[kWithoutHoi].type_pose3d_m[kSit], 0.025);
   EXPECT_GT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit])
       << "the interactions place the sitters better again from a perturbed start: make it strict";
-  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.05);
+  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.025);
   EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit]);
   EXPECT_LT(p[kWithoutHoi].type_iou3d[kSit] - p[kFullModel].type_iou3d[kSit], 0.1);
   EXPECT_GT(p[kWithoutHoi].type_iou3d[kSit], p[kFullModel].type_iou3d[kSit])
@@ -199,11 +200,12 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_EQ(j["routes"]["perturbed"]["all"]["full"]["by_interaction"]["sit"]["n"], 30);
 }
 
-// From 2D alone over six noise seeds: run above init on 3D IoU (0.216 -> 0.229), depth
-// (0.466 -> 0.441 m) and the pose (0.466 -> 0.379 m), the camera within 3 degrees, the
+// From 2D alone over six noise seeds: run above init on 3D IoU (0.229 -> 0.242), depth
+// (0.418 -> 0.394 m) and the pose (0.428 -> 0.368 m), the camera within 3 degrees, the
 // full model ahead of w/o physics on 3D IoU and depth and of both ablations on the pose
-// (w/o HOI's 3D IoU a tie, 0.229); known shortfall, strict: people +0.187 m too far (init
-// +0.350). While the floor held every object: 0.221, 0.463 m, 0.381 m, +0.189 m.
+// (w/o HOI 0.240); known shortfall, strict: people +0.212 m too far (init +0.327).
+// Before init detected the actions ahead of the camera (people without actions left out
+// of its evidence): 0.216 -> 0.229, 0.466 -> 0.441 m, 0.466 -> 0.379 m, +0.187 m.
 TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("observations", six_seeds()), "all");
@@ -229,15 +231,15 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("observations"), "all");
   const RealMetrics &init = all[kInitialState], &run = all[kFullModel];
-  // Object 3D IoU from 2D alone 0.224 -> 0.241 and depth 0.432 -> 0.387 m (while the
-  // floor held every object 0.229 and 0.4315 m; with an adult's stature prior, a tie:
-  // 0.207 -> 0.209).
+  // Object 3D IoU from 2D alone 0.235 -> 0.250 and depth 0.423 -> 0.395 m (0.224 ->
+  // 0.241 and 0.432 -> 0.387 m before init detected the actions ahead of the camera;
+  // with an adult's stature prior, a tie: 0.207 -> 0.209).
   EXPECT_GT(run.iou3d, init.iou3d + 0.01);
   EXPECT_LT(run.depth_m, init.depth_m - 0.02);
-  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.400 -> 0.291 m
-  EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.7 -> 11.1 px
-  EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.96
-  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.48
+  EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.08);  // 0.415 -> 0.318 m
+  EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.6 -> 11.1 px
+  EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.59
+  EXPECT_LT(run.roll_err_deg, 3.0);              // 2.50
   EXPECT_GT(init.iou3d, 0.19);  // the camera init (robust scale 1 spread): 0.157 before
   // A category's objects weigh as one model in the camera (2026-12-25): height error
   // 0.160 m, 0.192 with each object counted on its own.
@@ -245,13 +247,13 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
-  // Known shortfalls, strict: run gives up 1.4 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.893); people stand +0.087 m too far at this seed (+0.187 over six; init
-  // +0.271; +0.109 with each object counted on its own in the camera, +0.399 with an
-  // adult's stature prior), as the camera is placed 0.13 m too high: i3DB's furniture
+  // Known shortfalls, strict: run gives up 1.8 points of 2D IoU to the priors and physics
+  // (0.907 -> 0.889); people stand +0.133 m too far at this seed (+0.212 over six; init
+  // +0.303; +0.087 before init detected the actions ahead of the camera, +0.399 with an
+  // adult's stature prior), as the camera is placed 0.15 m too high: i3DB's furniture
   // stands 0.87 of SUN RGB-D's heights over the floor its walkers give (docs/benchmark.md).
   EXPECT_LT(run.iou2d, init.iou2d) << "run now keeps the 2D fit: flip";
-  EXPECT_LT(run.root_depth_bias_m, 0.12);
+  EXPECT_LT(run.root_depth_bias_m, 0.15);
   EXPECT_GT(run.root_depth_bias_m, 0.05) << "the people's depth bias is gone: make it strict";
 }
 

@@ -180,7 +180,31 @@ Joints3 place_lift(const LiftResult& lift, const Keypoints2& kp, const Camera& c
 
 }  // namespace
 
-HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& opt) {
+namespace {
+
+int observed_joints(const SceneHuman& h, const HumanInitOptions& opt) {
+  int n = 0;
+  for (int j = 0; j < kNumJoints; ++j) n += h.keypoints.confidence[j] >= opt.min_confidence;
+  return n;
+}
+
+}  // namespace
+
+std::vector<bool> detect_missing_actions(Scene* scene, const HumanInitOptions& opt) {
+  std::vector<bool> detected(scene->humans.size(), false);
+  const ActionDetector& detector = ActionDetector::builtin();
+  if (!opt.detect_actions || !detector.ready()) return detected;
+  for (size_t j = 0; j < scene->humans.size(); ++j) {
+    SceneHuman& h = scene->humans[j];
+    if (!h.actions.empty() || observed_joints(h, opt) < opt.min_joints) continue;
+    h.actions = action_map(detector.detect(h.keypoints, opt.min_confidence), opt.action_min_probability);
+    detected[j] = true;
+  }
+  return detected;
+}
+
+HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& opt,
+                            const std::vector<bool>* detected) {
   HumanInitReport report;
   const ActionDetector& detector = ActionDetector::builtin();
   if (opt.detect_actions && !detector.ready())
@@ -194,10 +218,12 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
   lift_opt.yaw_starts = opt.yaw_starts;
   const Camera& cam = scene->camera;
 
-  for (SceneHuman& h : scene->humans) {
+  for (size_t index = 0; index < scene->humans.size(); ++index) {
+    SceneHuman& h = scene->humans[index];
     HumanInitPerson p;
     p.id = h.id;
-    for (int j = 0; j < kNumJoints; ++j) p.observed_joints += h.keypoints.confidence[j] >= opt.min_confidence;
+    p.observed_joints = observed_joints(h, opt);
+    p.actions_detected = detected && index < detected->size() && (*detected)[index];
     if (p.observed_joints < opt.min_joints) {
       p.note = "too few keypoints (" + std::to_string(p.observed_joints) + "): not posed";
       report.warnings.push_back("human " + h.id + ": " + p.note);

@@ -95,6 +95,15 @@ struct HumanInitReport {
 
 // Runs (a)-(d) on every person of `scene` with keypoints. The camera is scene->camera
 // (K and cam_from_world). Same scene, floor and options -> identical output.
-HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& options);
+// `detected`, when given, says per person that its actions were detected before this
+// call (detect_missing_actions): the report says so as if this call had.
+HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions& options,
+                            const std::vector<bool>* detected = nullptr);
+
+// Step (d) alone, for what comes before the people: detects the actions of every person
+// whose actions map is empty and who has the keypoints init_humans would lift (the same
+// maps it would write), and writes them into the scene. Returns, per person, whether it
+// did. Camera init reads the postures they imply (a standing person's height evidence).
+std::vector<bool> detect_missing_actions(Scene* scene, const HumanInitOptions& options);
 
 }  // namespace holistic

@@ -163,6 +163,15 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o, cons
     rep.lines = std::move(f);
   }
 
+  // The people's actions first, where the document gives none: they say who stands
+  // and who sits, which the camera's height evidence needs (a standing person is the
+  // best-known height in most images; without actions only a clearly long-legged
+  // keypoint layout counts). On the real benchmark from 2D, half of i3DB Scene04's
+  // people were left out of the camera, its pitch 2.75 degrees off there against 0.80.
+  HumanInitOptions ho = o.humans;
+  ho.seed = o.seed;
+  const std::vector<bool> actions_detected = detect_missing_actions(&s, ho);
+
   // 1. Camera.
   rep.camera = estimate_camera(s, camera_options);
   if (!s.has_rotation) {
@@ -198,9 +207,7 @@ InitResult init_scene(const Scene& observations, const SceneInitOptions& o, cons
   rep.warnings.insert(rep.warnings.end(), rep.objects.warnings.begin(), rep.objects.warnings.end());
 
   // 3. People (the floor is all they need of the room).
-  HumanInitOptions ho = o.humans;
-  ho.seed = o.seed;
-  rep.humans = init_humans(&s, floor_z, ho);
+  rep.humans = init_humans(&s, floor_z, ho, &actions_detected);
   rep.warnings.insert(rep.warnings.end(), rep.humans.warnings.begin(), rep.humans.warnings.end());
   for (size_t j = 0; j < s.humans.size(); ++j) {
     SceneHuman& h = s.humans[j];
