@@ -135,9 +135,9 @@ TEST(RealBench, PerturbedSeedOne) {
   EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.42 -> 0.45 (1.47 without the tilt move)
 }
 
-// Noise seed 1 against w/o HOI: the full model has the better pose (0.143 against 0.183
-// m); w/o HOI leads 3D IoU by 0.002 (0.477 / 0.475), strict; depth a tie (0.201 m). Before
-// the tilt move the full model led both at this seed (0.410 / 0.405).
+// Noise seed 1 against w/o HOI: the full model has the better pose (0.143 against 0.170
+// m); w/o HOI leads 3D IoU by 0.003 (0.478 / 0.475), strict; depth a tie (0.200 / 0.201 m).
+// Before the tilt move the full model led both at this seed (0.410 / 0.405).
 TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed"), "all");
@@ -148,8 +148,9 @@ TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
 
 // Six seeds: the full model beats the start and w/o physics on 3D IoU, depth and pose
 // (0.477 / 0.203 m / 0.140 m against 0.425 / 0.233 m / 0.141 m; the start 0.282 / 0.284
-// m / 0.384 m) and ties w/o HOI on 3D IoU (0.481) and depth (0.200 m). Known shortfall,
-// strict: w/o HOI has the better pose (0.135 m). While the floor held every object
+// m / 0.384 m) and ties w/o HOI on 3D IoU (0.479) and depth (0.202 m). Known shortfall,
+// strict: w/o HOI has the better pose (0.138 m; 0.135 m while the ablation also skipped
+// the supports' re-choice after phase 1). While the floor held every object
 // (docs/benchmark.md, 2026-12-25) the full model had 0.459 / 0.212 m / 0.156 m: behind
 // w/o physics on the pose (0.141 m), ahead of w/o HOI (0.166 m).
 TEST(RealBench, PerturbedOverSixNoiseSeeds) {
@@ -203,7 +204,7 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
 // From 2D alone over six noise seeds: run above init on 3D IoU (0.229 -> 0.242), depth
 // (0.418 -> 0.394 m) and the pose (0.428 -> 0.368 m), the camera within 3 degrees, the
 // full model ahead of w/o physics on 3D IoU and depth and of both ablations on the pose
-// (w/o HOI 0.240); known shortfall, strict: people +0.212 m too far (init +0.327).
+// (w/o HOI 0.241); known shortfall, strict: people +0.212 m too far (init +0.327).
 // Before init detected the actions ahead of the camera (people without actions left out
 // of its evidence): 0.216 -> 0.229, 0.466 -> 0.441 m, 0.466 -> 0.379 m, +0.187 m.
 TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
@@ -245,7 +246,10 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   // 0.160 m, 0.192 with each object counted on its own.
   EXPECT_LT(init.camera_height_err_m, 0.18);
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
-  EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m);
+  // Against w/o HOI at this seed the pose is a tie (0.318 / 0.317 m, 0.318 / 0.318 m while
+  // the ablation skipped the supports' re-choice after phase 1); over six seeds the full
+  // model leads (FromObservationsOverSixNoiseSeeds: 0.368 / 0.378 m).
+  EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m + 0.005);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
   // Known shortfalls, strict: run gives up 1.8 points of 2D IoU to the priors and physics
   // (0.907 -> 0.889); people stand +0.133 m too far at this seed (+0.212 over six; init

@@ -72,6 +72,12 @@ class Pipeline {
       settle(sampler);
       p2.energy_after = sampler.energy();
       report_.phases.push_back(p2);
+    } else if (!converted_.support_given) {
+      // The ablation leaves the interactions out, not the physics: the supports are
+      // chosen again on phase 1's state, as the full model does between its phases.
+      choose_support(S, options_, categories_, &P);
+      rebind(sampler);
+      settle(sampler);
     }
     anneal(sampler, options_.phase3, 3, "full_energy");
 
