@@ -315,6 +315,29 @@ TEST(Cli, RealBenchWritesItsPerSceneRows) {
   fs::remove_all(dir);
 }
 
+// The real benchmark measures the tool as shipped: init takes the SUN RGB-D samples'
+// camera from their photos' lines, as `holistic run` does, unless --no-lines. The
+// samples' hand-held shots roll by 8-12 degrees, which the boxes alone miss (6.9 deg
+// mean error at this seed, 1.4 with the lines).
+TEST(Cli, RealBenchTakesThePhotosLinesUnlessTold) {
+  HOLISTIC_REQUIRE_SHARED();
+  auto sun_roll = [](const std::string& extra, bool* lines) {
+    const Result r = run("bench --real " + (holistic::testing::shared_dir() / "data").string() +
+                         " --route observations --frames 1 --threads 1 --json" + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+    *lines = j.at("lines").get<bool>();
+    return j.at("routes").at("observations").at("sunrgbd").at("initial").at("roll_err_deg").get<double>();
+  };
+  bool on = false, off = true;
+  const double with_lines = sun_roll("", &on);
+  const double without = sun_roll(" --no-lines", &off);
+  EXPECT_TRUE(on);
+  EXPECT_FALSE(off);
+  EXPECT_LT(with_lines, 3.0);
+  EXPECT_GT(without, 5.0);
+}
+
 // The image's lines as a camera cue: used by default where the image is, recorded in
 // meta.init.camera.lines, and off on request; "on" without an image is bad input.
 TEST(Cli, LinesCueFromTheImageIsRecordedAndOptional) {

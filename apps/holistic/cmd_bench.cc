@@ -37,7 +37,7 @@ struct BenchArgs {
   std::string route = "all"; // perturbed | observations | all
   bool camera_given = false;
   bool i3db_adult = false;
-  bool lines = false;        // --lines: the image's lines as init's camera cue (--real)
+  bool lines = true;         // the photos' lines as init's camera cue (--real; --no-lines: off)
   std::string world = "model-priors";
   // Options of one kind of benchmark only, to refuse rather than ignore them on the other.
   std::vector<CLI::Option*> synthetic_only, real_only;
@@ -182,7 +182,9 @@ int run_real_command(const BenchArgs& a, const BenchOptions& base) {
               << (a.seeds > 1 ? "means over noise seeds " + std::to_string(a.seed) + ", " + std::to_string(a.seed + 100) +
                                     ", ..., " + std::to_string(a.seed + 100 * (a.seeds - 1))
                               : "noise seed " + std::to_string(a.seed))
-              << (a.lines ? "; init takes the camera from the photos' lines" : "") << ")\n\n"
+              << (a.lines ? "; init takes the camera from the photos' lines where there are photos"
+                          : "; --no-lines: the photos' lines left out")
+              << ")\n\n"
               << real_bench_tables(r);
   }
   return kExitOk;
@@ -353,9 +355,10 @@ Runner register_bench(CLI::App& app) {
   a->real_only.push_back(app.add_flag("--i3db-adult-scale", a->i3db_adult,
                "With --real: scale each i3DB recording about the camera so its people have the stature prior's size "
                "(its 3D is monocular; the prior is measured on i3DB's skeletons, so the factors are near 1; docs/benchmark.md)"));
-  a->real_only.push_back(app.add_flag("--lines", a->lines,
+  a->real_only.push_back(app.add_flag("--lines,!--no-lines", a->lines,
                "With --real: init takes the camera's pitch and roll and the room's yaw from the photo's straight "
-               "lines where there is a photo (SUN RGB-D, Total3D), as holistic init does by default"));
+               "lines where there is a photo (SUN RGB-D, Total3D), as holistic init and run do by default "
+               "(default: on; --no-lines leaves the photos out, the camera then comes from the boxes alone)"));
   a->real_only.push_back(app.add_flag("--camera-given", a->camera_given,
                "With --real: give init the true camera (rotation and height) on the observations route, to "
                "see what the objects and people reach when the camera is right"));
