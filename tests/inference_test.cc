@@ -223,6 +223,41 @@ TEST(Relations, Phase2BindsTheSitterToTheChairUnderItNotTheFartherOne) {
   EXPECT_TRUE(sit_found);
 }
 
+// Someone standing at a chair, labelled `sit` as they are about to (i3DB labels such
+// frames so), cannot be sitting: the sampler keeps a person's posture, so a sit edge
+// could only drag them onto the seat. Neither matching nor top-down sampling makes one;
+// the same person's other interactions still match.
+TEST(Relations, AStandingPersonLabelledSitGetsNoSeat) {
+  const Scene office = make_office_scene({.with_standing_person = true});
+  Scene s = office;
+  SceneHuman& h1 = s.humans[0];
+  const SceneHuman& stander = office.humans[1];
+  h1.pose->joint_local = stander.pose->joint_local;
+  h1.pose->pelvis_in_world.z() = stander.pose->pelvis_in_world.z();
+  s.hoi.clear();
+  s.support.clear();
+  for (const bool standing : {false, true}) {
+    Scene input = standing ? s : office;
+    input.hoi.clear();
+    ConvertedScene c = to_problem(input, CategoryTable::builtin());
+    match_interactions(c.state, InferOptions{}, HoiPriors::builtin(), CategoryTable::builtin(), 0, &c.problem);
+    int sit_edges = 0, laptop_edges = 0;
+    for (const HoiEdge& e : c.problem.hoi) {
+      if (e.human != 0) continue;
+      sit_edges += e.action == kSit;
+      laptop_edges += e.action == kUseLaptop;
+    }
+    EXPECT_EQ(sit_edges, standing ? 0 : 1) << (standing ? "standing" : "sitting");
+    EXPECT_EQ(laptop_edges, 1) << (standing ? "standing" : "sitting");
+    if (!standing) continue;
+    const int objects = c.problem.num_objects();
+    for (const TopDownObject& t : sample_top_down(InferOptions{}, HoiPriors::builtin(), CategoryTable::builtin(),
+                                                  &c.state, &c.problem))
+      EXPECT_FALSE(t.human == 0 && t.action == kSit) << "a seat was made at a standing pelvis";
+    EXPECT_GE(c.problem.num_objects(), objects);
+  }
+}
+
 TEST(Infer, PullsAPerturbedOfficeSceneTowardItsTruth) {
   const Scene truth = make_office_scene({.with_standing_person = true});
   double before_obj = 0, after_obj = 0, before_joint = 0, after_joint = 0;

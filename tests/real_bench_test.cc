@@ -147,12 +147,13 @@ TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
 }
 
 // Six seeds: the full model beats the start and w/o physics on 3D IoU, depth and pose
-// (0.477 / 0.203 m / 0.140 m against 0.425 / 0.233 m / 0.141 m; the start 0.282 / 0.284
-// m / 0.384 m) and ties w/o HOI on 3D IoU (0.479) and depth (0.202 m). Known shortfall,
-// strict: w/o HOI has the better pose (0.138 m; 0.135 m while the ablation also skipped
-// the supports' re-choice after phase 1). While the floor held every object
-// (docs/benchmark.md, 2026-12-25) the full model had 0.459 / 0.212 m / 0.156 m: behind
-// w/o physics on the pose (0.141 m), ahead of w/o HOI (0.166 m).
+// (0.475 / 0.204 m / 0.134 m against 0.426 / 0.233 m / 0.141 m; the start 0.282 / 0.284
+// m / 0.384 m), beats w/o HOI on the pose (0.138 m) and ties it on 3D IoU (0.479) and
+// depth (0.202 m). w/o HOI had the better pose (0.138 against 0.140 m) until a person
+// standing needed a sitting posture to be matched to a seat (inference/relations.cc,
+// sitting_posture): Scene04's 00034 stands at the couch labelled `sit`. While the floor
+// held every object (docs/benchmark.md, 2026-12-25) the full model had 0.459 / 0.212 m /
+// 0.156 m: behind w/o physics on the pose (0.141 m), ahead of w/o HOI (0.166 m).
 TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& all = group(route("perturbed", six_seeds()), "all");
@@ -168,29 +169,26 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_LT(std::abs(no_hoi.depth_m - full.depth_m), 0.005);
   EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.37 -> 0.46 (1.51 without the tilt move)
   EXPECT_LT(full.pose3d_m, no_physics.pose3d_m);
-  EXPECT_LT(full.pose3d_m - no_hoi.pose3d_m, 0.01);
-  EXPECT_GT(full.pose3d_m, no_hoi.pose3d_m) << "the interactions help the pose again over six seeds: make it strict";
+  EXPECT_LT(full.pose3d_m, no_hoi.pose3d_m);
 }
 
 // The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
 // couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.367
 // -> 0.332 m; 0.401 -> 0.319 before init detected the actions ahead of the camera, when
-// w/o HOI's camera was worse) and the seat too (3D IoU 0.424 -> 0.460). Known shortfalls, strict: from a
-// perturbed start it gives up the seat's 3D IoU (0.593 -> 0.537): Scene04's sitters sit
-// up to 0.28 m in front of the couch's centre line, and the sit prior pulls the couch
-// (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14 degrees in 00062)
-// toward them (docs/benchmark.md); and the sitters' pose (0.152 -> 0.164 m), which it
-// improved while the floor held every object (0.194 -> 0.161 m: w/o HOI's sitters gained
-// the most when it stopped).
+// w/o HOI's camera was worse) and the seat too (3D IoU 0.424 -> 0.460); from a perturbed
+// start the sitters too (0.153 -> 0.135 m; 0.164 m while the one standing at the couch in
+// Scene04's 00034, labelled `sit`, was matched to it and carried onto its seat). Known
+// shortfall, strict: from a perturbed start it gives up the seat's 3D IoU (0.594 ->
+// 0.536): Scene04's sitters sit up to 0.28 m in front of the couch's centre line, and the
+// sit prior pulls the couch (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14
+// degrees in 00062) toward them (docs/benchmark.md).
 TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& p = group(route("perturbed", six_seeds()), "all");
   const auto& o = group(route("observations", six_seeds()), "all");
   EXPECT_EQ(p[kFullModel].type_count[kSit], 30);
   EXPECT_EQ(p[kFullModel].type_count[kSitAt], 0);
-  EXPECT_LT(p[kFullModel].type_pose3d_m[kSit] - p[kWithoutHoi].type_pose3d_m[kSit], 0.025);
-  EXPECT_GT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit])
-      << "the interactions place the sitters better again from a perturbed start: make it strict";
+  EXPECT_LT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit] - 0.01);
   EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.025);
   EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit]);
   EXPECT_LT(p[kWithoutHoi].type_iou3d[kSit] - p[kFullModel].type_iou3d[kSit], 0.1);

@@ -19,6 +19,24 @@ double sit_probability(const Problem& problem, int human) {
   return problem.humans[human].actions[kSit];
 }
 
+// Whether a person's posture is one of sitting: thighs within 45 degrees of the
+// horizontal (the mean over both legs of the hip-to-knee drop over the thigh's length at
+// most cos 45). Real sitters' thighs slope 6-20 degrees (i3DB's, on sofas, chairs and
+// a stool), a stander's or walker's 45-90. The sampler moves, turns and scales a person
+// but keeps the posture, so a sit edge for someone standing (labelled `sit` as they are
+// about to) can never be met: matched to a sofa, the edge and the sitter's support on
+// the seat carried them onto its footprint; unmatched, top-down sampling made a chair
+// at the standing pelvis (i3DB Scene04).
+bool sitting_posture(const HumanGeometry& g) {
+  double slope = 0.0;
+  for (const auto& [hip, knee] : {std::pair{kRightHip, kRightKnee}, std::pair{kLeftHip, kLeftKnee}}) {
+    const Vec3 thigh = g.joints[hip] - g.joints[knee];
+    const double length = thigh.norm();
+    slope += length > 0.0 ? thigh.z() / length : 1.0;
+  }
+  return 0.5 * slope <= std::sqrt(0.5);
+}
+
 // The object a person is matched to for `action`, or -1.
 int matched_object(const Problem& problem, int human, Action action) {
   for (const HoiEdge& e : problem.hoi)
@@ -226,6 +244,7 @@ int match_interactions(const SceneState& state, const InferOptions& options,
       const Action action = static_cast<Action>(a);
       if (!priors.has(action) || problem->humans[h].actions[a] < options.hoi_action_threshold) continue;
       if (matched_object(*problem, h, action) >= 0) continue;  // given in the input
+      if (action == kSit && !sitting_posture(g)) continue;
       const HoiPrior& prior = priors[action];
       // The gate is a distance, not an energy: before inference the state is off by
       // decimetres, many standard deviations of a hand-held object's prior.
@@ -280,6 +299,7 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       ObjectObservation obs;
       obs.category = cat;
       set_category_priors(c, &obs);
+      if (action == kSit && !sitting_posture(g)) continue;
       YawBox box;
       box.size = c.size_mean_m;
       box.center = priors[action].center_for_anchor(priors[action].best_anchor(g.joints, g.pose.yaw), box.size.z(),
