@@ -142,7 +142,7 @@ TEST(Moves, TiltKeepsEveryCentreOnItsRay) {
     EXPECT_NEAR(T.camera.pitch_rad - S.camera.pitch_rad, roll ? 0.0 : 0.05, 1e-12);
     EXPECT_NEAR(T.camera.roll_rad - S.camera.roll_rad, roll ? 0.05 : 0.0, 1e-12);
     auto same_pixel = [&](const Vec3& a, const Vec3& b) {
-      Vec2 pa, pb;
+      Vec2 pa = Vec2::Zero(), pb = Vec2::Zero();
       ASSERT_EQ(S.camera.camera.project(a, &pa), T.camera.camera.project(b, &pb));
       if (S.camera.camera.project(a, &pa)) {
         EXPECT_LT((pa - pb).norm(), 1e-7);
