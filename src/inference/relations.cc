@@ -21,7 +21,7 @@ double sit_probability(const Problem& problem, int human) {
 
 // Whether a person's posture is one of sitting: thighs within 45 degrees of the
 // horizontal (the mean over both legs of the hip-to-knee drop over the thigh's length at
-// most cos 45). Real sitters' thighs slope 6-20 degrees (i3DB's, on sofas, chairs and
+// most sin 45). Real sitters' thighs slope 6-20 degrees (i3DB's, on sofas, chairs and
 // a stool), a stander's or walker's 45-90. The sampler moves, turns and scales a person
 // but keeps the posture, so a sit edge for someone standing (labelled `sit` as they are
 // about to) can never be met: matched to a sofa, the edge and the sitter's support on
@@ -291,15 +291,15 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       // A scene holds at most kMaxSceneObjects objects (scene/scene.h), so that its
       // document reads back; a full scene gets no more.
       if (problem->objects.size() >= static_cast<std::size_t>(kMaxSceneObjects)) continue;
+      const HumanGeometry& g = state->humans[h];
+      if (action == kSit && !sitting_posture(g)) continue;
       // Every category of the action reaches the same least energy at the mean offset;
       // the prior lists them most typical first, so the first one is created.
       const int cat = categories.find(priors[action].categories.front());
       const Category& c = categories[cat];
-      const HumanGeometry& g = state->humans[h];
       ObjectObservation obs;
       obs.category = cat;
       set_category_priors(c, &obs);
-      if (action == kSit && !sitting_posture(g)) continue;
       YawBox box;
       box.size = c.size_mean_m;
       box.center = priors[action].center_for_anchor(priors[action].best_anchor(g.joints, g.pose.yaw), box.size.z(),
