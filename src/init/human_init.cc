@@ -188,17 +188,22 @@ int observed_joints(const SceneHuman& h, const HumanInitOptions& opt) {
   return n;
 }
 
+// Step (d) for one person: their actions from their keypoints, when the document gives
+// none and the detector has weights. Returns whether it wrote them.
+bool detect_actions_of(SceneHuman* h, const HumanInitOptions& opt) {
+  const ActionDetector& detector = ActionDetector::builtin();
+  if (!h->actions.empty() || !opt.detect_actions || !detector.ready()) return false;
+  h->actions = action_map(detector.detect(h->keypoints, opt.min_confidence), opt.action_min_probability);
+  return true;
+}
+
 }  // namespace
 
 std::vector<bool> detect_missing_actions(Scene* scene, const HumanInitOptions& opt) {
   std::vector<bool> detected(scene->humans.size(), false);
-  const ActionDetector& detector = ActionDetector::builtin();
-  if (!opt.detect_actions || !detector.ready()) return detected;
   for (size_t j = 0; j < scene->humans.size(); ++j) {
     SceneHuman& h = scene->humans[j];
-    if (!h.actions.empty() || observed_joints(h, opt) < opt.min_joints) continue;
-    h.actions = action_map(detector.detect(h.keypoints, opt.min_confidence), opt.action_min_probability);
-    detected[j] = true;
+    if (observed_joints(h, opt) >= opt.min_joints) detected[j] = detect_actions_of(&h, opt);
   }
   return detected;
 }
@@ -232,10 +237,7 @@ HumanInitReport init_humans(Scene* scene, double floor_z, const HumanInitOptions
       continue;
     }
     // (d) first: the actions weigh the lift's postures.
-    if (h.actions.empty() && opt.detect_actions && detector.ready()) {
-      h.actions = action_map(detector.detect(h.keypoints, opt.min_confidence), opt.action_min_probability);
-      p.actions_detected = true;
-    }
+    if (detect_actions_of(&h, opt)) p.actions_detected = true;
     p.actions = h.actions;
     if (h.pose && !opt.overwrite_pose) {
       p.note = "pose kept from the input";
