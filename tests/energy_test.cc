@@ -547,6 +547,27 @@ TEST(PriorTerm, TurnedBoxesAreNotPenalisedForSwappedWidthAndDepth) {
   EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.4, 0.6, 0.85), mean, sd), 0.5 * (1 + 1), 1e-12);
 }
 
+// The log-tailed form: (nu / 2) log(1 + z^2 / nu) per size, by hand; the Gaussian's z^2 / 2
+// near the mean and at nu = 0; a log tail far out; turned boxes free as before.
+TEST(PriorTerm, LogTailedSizeEnergyByHand) {
+  const Vec3 mean(1.2, 0.6, 0.75), sd(0.2, 0.1, 0.1);
+  // Height 2 spreads over: 2 log(1 + 4 / 4) = 2 log 2.
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.2, 0.6, 0.95), mean, sd, 4.0), 2.0 * std::log(2.0), 1e-12);
+  // Width 1 and depth 3 spreads over (the straight assignment is the better one here).
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.4, 0.9, 0.75), mean, sd, 4.0),
+              2.0 * (std::log(1.25) + std::log(1.0 + 9.0 / 4.0)), 1e-12);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(0.6, 1.2, 0.75), mean, sd, 4.0), 0.0, 1e-12);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(0.9, 1.4, 0.75), mean, sd, 4.0),
+              PriorTerm::size_energy(Vec3(1.4, 0.9, 0.75), mean, sd, 4.0), 1e-12);
+  EXPECT_EQ(PriorTerm::size_energy(Vec3(1.4, 0.9, 0.95), mean, sd, 0.0),
+            PriorTerm::size_energy(Vec3(1.4, 0.9, 0.95), mean, sd));
+  // 0.01 spreads: within 1e-8 of the Gaussian; 10 spreads: 2 log 26 = 6.5, not 50.
+  const double g = PriorTerm::size_energy(Vec3(1.2, 0.6, 0.751), mean, sd);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.2, 0.6, 0.751), mean, sd, 4.0), g, 1e-8);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.2, 0.6, 1.75), mean, sd, 4.0), 2.0 * std::log(26.0), 1e-9);
+  EXPECT_NEAR(PriorTerm::size_energy(Vec3(1.2, 0.6, 1.75), mean, sd), 50.0, 1e-9);
+}
+
 TEST(EvidenceTerm, HandComputedBoxPelvisAndCamera) {
   BoxEvidence e;
   e.box.center = Vec3(1, 3, -1);

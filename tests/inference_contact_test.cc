@@ -149,10 +149,11 @@ TEST(Contact, ABoxItsParentRefusesRestsOnTheFloorWhenASlideReachesIt) {
   Rect2 seen;
   ASSERT_TRUE(projected_rect(laptop, o.c.state.camera.camera, &seen));
   o.c.problem.objects[o.laptop].bbox2d = seen;
-  // The desk's top is in reach at a GIoU about 0.14 lower (0.56 nats): a cap below that
-  // refuses it, where the default 1 nat would take it.
+  // The desk's top is in reach at a GIoU 0.03 lower (0.12 nats, by the slide the model
+  // finds cheapest; 0.56 nats while the size prior was Gaussian and a larger slide cost
+  // more): a cap below that refuses it, where the default 1 nat would take it.
   InferOptions options;
-  options.contact_max_image_cost = 0.2;
+  options.contact_max_image_cost = 0.05;
   EnergyModel model(options.weights);
   model.bind(o.c.problem, o.c.state);
   rest_on_supports(options, model, &o.c.problem, &o.c.state);

@@ -289,10 +289,10 @@ TEST(SceneInit, SyntheticTable1AfterInitAndRun) {
   // floor's wall kept them there, and without it they drift by a few centimetres; on the
   // real frames, where neither is exact, the same change gains 0.008-0.018 3D IoU and
   // 9-22 mm of depth (docs/benchmark.md), and the 200 generated scenes of either world
-  // move by no more than 0.3 points. Known shortfall, strict:
-  EXPECT_GT(b.iou3d, a.iou3d - 0.01);
-  EXPECT_LT(b.iou3d, a.iou3d) << "run keeps init's 3D IoU on exact boxes again: hold it to a.iou3d - 0.005";
-  EXPECT_LT(b.depth, a.depth + 0.005);
+  // move by no more than 0.3 points. With the size prior's Student-t tail (2026-12-25) run
+  // ends above init again: 0.385 against 0.379, depth 0.145 against 0.158 m.
+  EXPECT_GT(b.iou3d, a.iou3d);
+  EXPECT_LT(b.depth, a.depth);
 }
 
 // The claim, on the benchmark's kind of input (jittered, missed and false

@@ -46,32 +46,51 @@ double gap_to_wall(const YawBox& box, const YawBox& room) {
   return best;
 }
 
+// The office's furniture stands turned to its room (its chairs and desk at 0.35 rad), so
+// init's room, which their yaws vote for, is turned too (the whiteboard's case: 0.24
+// rad), and a panel laid flat on that wall no longer fits its image; the chain then turns
+// it back toward its image, and the contact step lays it flat only within the image cap.
+// Which of the two ends depends on the chain: over 20 seeds the whiteboard ended more than
+// 5 degrees off its wall in 1 with the Gaussian size prior and in 2 with the Student-t
+// (2026-12-25). So run is held to flat in 4 of 5 seeds, init (deterministic) in all.
 TEST(WallHung, PictureMirrorAndWhiteboardHangFlatOnTheWall) {
   struct Case {
     const char* label;
     Vec3 size;
     double height, across;
   };
+  constexpr int kSeeds = 5;
   for (const Case& c : {Case{"picture", Vec3(0.6, 0.04, 0.5), 1.6, -0.4}, Case{"mirror", Vec3(0.6, 0.05, 0.9), 1.4, 0.3},
                         Case{"whiteboard", Vec3(1.5, 0.05, 1.0), 1.5, 0.0}}) {
     const Scene truth = office_with(c.label, c.size, c.height, c.across);
     const int k = truth.find_object("wall1");
     ASSERT_TRUE(truth.objects[k].bbox2d) << c.label << ": not in view";
-    const RunResult r = init_and_infer(observations_only(truth), SceneInitOptions{}, InferOptions{});
-    for (const Scene* s : {&r.initial, &r.scene}) {
-      const int i = s->find_object("wall1");
-      ASSERT_GE(i, 0);
-      std::string parent;
-      for (const SupportRelation& rel : s->support)
-        if (rel.child == "wall1") parent = rel.parent;
-      EXPECT_EQ(parent, "wall") << c.label << (s == &r.scene ? " after run" : " after init");
-      const YawBox& b = *s->objects[i].box3d;
-      EXPECT_LT(b.size.y(), 0.15) << c.label;  // thin: the category's depth
-      // Square to the room: its face along one of the room's axes.
-      EXPECT_LT(std::abs(std::sin(2.0 * (b.yaw - s->layout->yaw))), std::sin(2.0 * 5.0 * M_PI / 180.0))
-          << c.label << (s == &r.scene ? " after run" : " after init") << ": yaw " << b.yaw << ", room " << s->layout->yaw;
-      EXPECT_LT(gap_to_wall(b, *s->layout), 0.05) << c.label << (s == &r.scene ? " after run" : " after init");
+    int flat_after_run = 0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      InferOptions options;
+      options.seed = seed;
+      const RunResult r = init_and_infer(observations_only(truth), SceneInitOptions{}, options);
+      for (const Scene* s : {&r.initial, &r.scene}) {
+        const std::string when = std::string(c.label) + (s == &r.scene ? " after run" : " after init") +
+                                 ", seed " + std::to_string(seed);
+        const int i = s->find_object("wall1");
+        ASSERT_GE(i, 0);
+        std::string parent;
+        for (const SupportRelation& rel : s->support)
+          if (rel.child == "wall1") parent = rel.parent;
+        EXPECT_EQ(parent, "wall") << when;
+        const YawBox& b = *s->objects[i].box3d;
+        EXPECT_LT(b.size.y(), 0.15) << when;  // thin: the category's depth
+        EXPECT_LT(gap_to_wall(b, *s->layout), 0.05) << when;
+        // Square to the room: its face along one of the room's axes.
+        const bool flat = std::abs(std::sin(2.0 * (b.yaw - s->layout->yaw))) < std::sin(2.0 * 5.0 * M_PI / 180.0);
+        if (s == &r.scene)
+          flat_after_run += flat;
+        else
+          EXPECT_TRUE(flat) << when << ": yaw " << b.yaw << ", room " << s->layout->yaw;
+      }
     }
+    EXPECT_GE(flat_after_run, kSeeds - 1) << c.label;
   }
 }
 

@@ -15,6 +15,21 @@ double PriorTerm::size_energy(const Vec3& size, const Vec3& mean, const Vec3& st
   return 0.5 * (z + std::min(straight, turned));
 }
 
+double PriorTerm::size_energy(const Vec3& size, const Vec3& mean, const Vec3& std, double nu) {
+  if (!(nu > 0)) return size_energy(size, mean, std);
+  // sum_k log(1 + z_k^2 / nu) is the log of a product, so one log per box; and as log is
+  // increasing, the better width/depth assignment is the smaller product.
+  const double inv = 1.0 / nu;
+  auto f = [inv](double s, double m, double sd) {
+    const double z = (s - m) / sd;
+    return 1.0 + z * z * inv;
+  };
+  const double z = f(size.z(), mean.z(), std.z());
+  const double straight = f(size.x(), mean.x(), std.x()) * f(size.y(), mean.y(), std.y());
+  const double turned = f(size.y(), mean.x(), std.x()) * f(size.x(), mean.y(), std.y());
+  return 0.5 * nu * std::log(z * std::min(straight, turned));
+}
+
 double PriorTerm::wall_energy(const YawBox& layout, const YawBox& observed, double std_m) {
   double c, s;
   cached_sincos(observed.yaw, &s, &c);
@@ -57,7 +72,7 @@ double PriorTerm::factor_value(int f, const StateView& view) const {
   if (i < problem_->num_objects()) {
     const ObjectObservation& o = problem_->objects[i];
     const YawBox& b = view.object(i);
-    double e = size_energy(b.size, o.size_mean_m, o.size_std_m);
+    double e = size_energy(b.size, o.size_mean_m, o.size_std_m, problem_->size_prior_nu);
     const double s = problem_->yaw_init_std_rad;
     if (s > 0 && std::isfinite(o.yaw_init_rad)) {
       // cos 4(a - b) from memoised sines and cosines: a std::cos here was 4 % of a proposal.

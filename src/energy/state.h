@@ -109,6 +109,7 @@ struct Problem {
   double layout_wall_std_m = 0.3;  // how far (1 sigma) a wall may stray from it
   double yaw_init_std_rad = 0.3;   // how far (1 sigma) an object's yaw may stray from
                                    // ObjectObservation::yaw_init_rad (0: no such prior)
+  double size_prior_nu = 4.0;      // the objects' size prior's tail (prior.h; 0: Gaussian)
   // Nats above its Gaussian's minimum at which an interaction factor levels off (0: the
   // paper's pure Gaussian); see hoi.h. 4.5 nats is 3 standard deviations.
   double hoi_outlier_nats = 4.5;

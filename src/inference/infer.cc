@@ -25,6 +25,7 @@ class Pipeline {
     if (!options.use_hoi) converted_.problem.hoi.clear();
     converted_.problem.layout_wall_std_m = options.layout_wall_std_m;
     converted_.problem.yaw_init_std_rad = options.yaw_init_std_rad;
+    converted_.problem.size_prior_nu = options.size_prior_nu;
     converted_.problem.hoi_outlier_nats = options.hoi_outlier_nats;
     converted_.problem.human_collision_fraction = options.human_collision_fraction;
     set_evidence(scene, options.evidence, &converted_);

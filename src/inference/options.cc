@@ -58,6 +58,7 @@ void visit_numbers(Options& o, Fn&& fn) {
   fn("layout_wall_std_m", o.layout_wall_std_m);
   fn("tilt_move_fraction", o.tilt_move_fraction);
   fn("yaw_init_std_rad", o.yaw_init_std_rad);
+  fn("size_prior_nu", o.size_prior_nu);
   fn("steps.scene_scale_log", o.steps.scene_scale_log);
   fn("steps.slide_log", o.steps.slide_log);
   fn("top_down_threshold", o.top_down_threshold);

@@ -98,6 +98,12 @@ struct InferOptions {
   double human_collision_fraction = 0.25;
   double layout_wall_std_m = 0.3;  // walls' prior spread about the input layout (0: none)
   double yaw_init_std_rad = 0.3;   // objects' yaw prior spread about the input (0: none)
+  // The tail of the objects' size prior (energy/prior.h): (nu / 2) log(1 + z^2 / nu) per
+  // size, a Student-t's log tail beyond a few spreads; 0: the Gaussian. Of the 87 sizes of
+  // the 29 real objects in ../shared/data (i3DB, SUN RGB-D), 18 % lie over 2 spreads from
+  // their category's mean and 3 % over 3, where a Gaussian puts 4.6 and 0.3 % and this
+  // form at nu = 4 puts 18 and 8 % (docs/priors.md).
+  double size_prior_nu = 4.0;
   double scene_scale_probability = 0.01;  // of the global moves (scale, tilt)
   // Share of the global moves that turn pitch or roll with the whole scene, the rest
   // scale it (0: none). A pitch move alone shifts every projection and is refused; with

@@ -119,7 +119,7 @@ bool choose_support(const SceneState& state, const InferOptions& options,
     const int cat = problem->objects[i].category;
     const ObjectObservation& obs = problem->objects[i];
     const YawBox& box = state.objects[i];
-    const double size_now = PriorTerm::size_energy(box.size, obs.size_mean_m, obs.size_std_m);
+    const double size_now = PriorTerm::size_energy(box.size, obs.size_mean_m, obs.size_std_m, problem->size_prior_nu);
     SupportEdge best{child, ParentKind::kFloor, -1};
     double best_score = INFINITY;
     SupportEdge best_fixed{child, ParentKind::kFloor, -1};  // best of floor and wall
@@ -138,7 +138,8 @@ bool choose_support(const SceneState& state, const InferOptions& options,
       const double k = std::isfinite(top_z) ? slide_factor_to(box, top_z) : 1.0;
       if (k != 1.0 && slide_in_reach(k, options)) {
         moved.box = slid(box, k);
-        const double size_then = PriorTerm::size_energy(moved.box.size, obs.size_mean_m, obs.size_std_m);
+        const double size_then =
+            PriorTerm::size_energy(moved.box.size, obs.size_mean_m, obs.size_std_m, problem->size_prior_nu);
         score = std::min(score, SupportTerm::edge_energy(*problem, e, StateView(state, *problem, child, moved)) +
                                     size_rate * (size_then - size_now));
       }
