@@ -152,9 +152,10 @@ TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
 }
 
 // Six seeds: the full model beats the start and w/o physics on 3D IoU, depth and pose
-// (0.475 / 0.204 m / 0.134 m against 0.426 / 0.233 m / 0.141 m; the start 0.282 / 0.284
-// m / 0.384 m), beats w/o HOI on the pose (0.138 m) and ties it on 3D IoU (0.479) and
-// depth (0.202 m). w/o HOI had the better pose (0.138 against 0.140 m) until a person
+// (0.486 / 0.195 m / 0.132 m against 0.437 / 0.224 m / 0.144 m; the start 0.282 / 0.284
+// m / 0.384 m), beats w/o HOI on the pose (0.137 m) and ties it on 3D IoU (0.489) and
+// depth (0.192 m); with the Gaussian size prior (before 2026-12-25) 0.475 / 0.204 m /
+// 0.134 m, w/o HOI 0.479 / 0.202 m / 0.138 m. w/o HOI had the better pose (0.138 against 0.140 m) until a person
 // standing needed a sitting posture to be matched to a seat (inference/relations.cc,
 // sitting_posture): Scene04's 00034 stands at the couch labelled `sit`. While the floor
 // held every object (docs/benchmark.md, 2026-12-25) the full model had 0.459 / 0.212 m /
@@ -178,13 +179,13 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
 }
 
 // The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
-// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.367
-// -> 0.332 m; 0.401 -> 0.319 before init detected the actions ahead of the camera, when
-// w/o HOI's camera was worse) and the seat too (3D IoU 0.424 -> 0.460); from a perturbed
-// start the sitters too (0.153 -> 0.135 m; 0.164 m while the one standing at the couch in
+// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.361
+// -> 0.333 m; 0.401 -> 0.319 before init detected the actions ahead of the camera, when
+// w/o HOI's camera was worse) and the seat too (3D IoU 0.436 -> 0.475); from a perturbed
+// start the sitters too (0.143 -> 0.120 m; 0.164 m while the one standing at the couch in
 // Scene04's 00034, labelled `sit`, was matched to it and carried onto its seat). Known
-// shortfall, strict: from a perturbed start it gives up the seat's 3D IoU (0.594 ->
-// 0.536): Scene04's sitters sit up to 0.28 m in front of the couch's centre line, and the
+// shortfall, strict: from a perturbed start it gives up the seat's 3D IoU (0.580 ->
+// 0.535; 0.594 -> 0.536 with the Gaussian size prior): Scene04's sitters sit up to 0.28 m in front of the couch's centre line, and the
 // sit prior pulls the couch (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14
 // degrees in 00062) toward them (docs/benchmark.md).
 TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
@@ -204,10 +205,12 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_EQ(j["routes"]["perturbed"]["all"]["full"]["by_interaction"]["sit"]["n"], 30);
 }
 
-// From 2D alone over six noise seeds: run above init on 3D IoU (0.229 -> 0.242), depth
-// (0.418 -> 0.394 m) and the pose (0.428 -> 0.368 m), the camera within 3 degrees, the
-// full model ahead of w/o physics on 3D IoU and depth and of both ablations on the pose
-// (w/o HOI 0.241); known shortfall, strict: people +0.212 m too far (init +0.327).
+// From 2D alone over six noise seeds (no photos' lines here: the tests run without the
+// image module): run above init on 3D IoU (0.229 -> 0.246), depth (0.418 -> 0.388 m) and
+// the pose (0.428 -> 0.368 m), the camera within 3 degrees, the full model ahead of w/o
+// physics on 3D IoU and depth and of both ablations on the pose (w/o HOI 0.385 m); known
+// shortfall, strict: people +0.210 m too far (init +0.327). With the Gaussian size prior
+// (before 2026-12-25): 0.229 -> 0.242, 0.394 m, 0.368 m, +0.212 m.
 // Before init detected the actions ahead of the camera (people without actions left out
 // of its evidence): 0.216 -> 0.229, 0.466 -> 0.441 m, 0.466 -> 0.379 m, +0.187 m.
 TEST(RealBench, FromObservationsOverSixNoiseSeeds) {
