@@ -4,9 +4,10 @@
 //            taking the better of the two width/depth assignments (a box turned 90
 //            degrees); rho(z) = (nu / 2) log(1 + z^2 / nu), nu = problem.size_prior_nu:
 //            the Gaussian's z^2 / 2 near the mean and a log tail beyond a few spreads
-//            (exp(-rho) is a Student-t of nu - 1 degrees of freedom in z sqrt((nu - 1) / nu)), as real
-//            furniture strays from its category's mean more often than a Gaussian
-//            allows (a footstool filed as a stool, a bench as a sofa); nu = 0: the
+//            (exp(-rho) is a Student-t of nu - 1 degrees of freedom in
+//            z sqrt((nu - 1) / nu)), as real furniture strays from its category's mean
+//            more often than a Gaussian allows (a footstool filed as a stool, a bench
+//            as a sofa); nu = 0: the
 //            Gaussian, 0.5 * sum_k z_k^2;
 //            plus, when the object has an initial yaw, (1 - cos(4 (yaw - yaw0))) / (16 s^2),
 //            s = problem.yaw_init_std_rad: 0.5 ((yaw - yaw0) / s)^2 for small turns, and
