@@ -306,8 +306,8 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
   ASSERT_EQ(prior.cov_m2(0, 2), 0.0);
   ASSERT_EQ(prior.cov_m2(1, 2), 0.0);
   for (auto [offset_m, m] : {std::pair{0.06, 0.5 * 0.0036 / v}, {1.0, 0.5 / v}}) {
-    S.objects[0].center = prior.center_for_anchor(best + Vec3(0, 0, offset_m), S.objects[0].size.z(),
-                                                  P.objects[0].seat_height_fraction);
+    S.objects[0] = prior.placed_at_anchor(S.objects[0], best + Vec3(0, 0, offset_m), P.objects[0].seat_height_fraction,
+                                          g.joints, g.pose.yaw);
     for (double c : {0.0, 4.5}) {
       P.hoi_outlier_nats = c;
       HoiTerm term;
@@ -326,7 +326,7 @@ TEST(HoiTerm, RobustFactorIsTheGaussianNearTheMeanAndFlatFarFromIt) {
 
 TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];
-  ASSERT_EQ(sit.anchor, HoiPrior::Anchor::kSeat);
+  ASSERT_EQ(sit.anchor, HoiPrior::Anchor::kSeatFront);
   // A 0.85 m chair (seat at 0.45 / 0.85 of its height) and a 0.75 m bar stool (sat on at
   // its top), bottoms at z = -1.2: seats at -0.75 and -0.45 m.
   const YawBox chair{Vec3(1, 2, -1.2 + 0.425), Vec3(0.5, 0.5, 0.85), 0};
@@ -334,23 +334,37 @@ TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   EXPECT_NEAR(sit.anchor_of(chair, 0.45 / 0.85).z(), -0.75, 1e-12);
   EXPECT_NEAR(sit.anchor_of(stool, 1.0).z(), -0.45, 1e-12);
   EXPECT_NEAR(sit.anchor_of(stool, 1.0).x(), 1.0, 1e-12);
-  // center_for_anchor inverts anchor_of.
-  EXPECT_NEAR((sit.center_for_anchor(sit.anchor_of(stool, 1.0), 0.75, 1.0) - stool.center).norm(), 0, 1e-12);
-  // A person sitting on either at the prior's mean offset (in the shipped table the seat
-  // anchor 0.06 m behind and 0.14 m below the pelvis, measured on i3DB): the same (least)
-  // energy.
+  // A sitter facing yaw 0.7 (nearer +x than +y) faces the stool's +x side: its front is
+  // 0.2 m along +x from the seat's middle.
+  const Joints3 any_joints = HumanGeometry::from_pose(HumanPose{}).joints;
+  EXPECT_NEAR((sit.anchor_for(stool, 1.0, any_joints, 0.7) - Vec3(1.2, 2, -0.45)).norm(), 0, 1e-12);
+  // placed_at_anchor moves a box so that its anchor is the given point.
+  const Vec3 target(3, -1, 0.2);
+  EXPECT_NEAR((sit.anchor_for(sit.placed_at_anchor(stool, target, 1.0, any_joints, 0.7), 1.0, any_joints, 0.7) -
+               target).norm(),
+              0, 1e-12);
+  // A person sitting on either at the prior's mean offset from its front (in the shipped
+  // table the front 0.28 m ahead of and the seat 0.12 m below the pelvis, measured on
+  // i3DB and pooled with anthropometry): the same (least) energy.
   for (auto [seat, f] : {std::pair{chair, 0.45 / 0.85}, {stool, 1.0}}) {
     HumanPose p;
     p.yaw = 0.7;
-    const Vec3 seat_point = sit.anchor_of(seat, f);
+    const Vec3 seat_point = HoiPrior::seat_front(seat, sit.anchor_of(seat, f), p.yaw);
     const Vec3& d = sit.mean_m;  // person frame
     p.pelvis_in_world = seat_point - Vec3(std::cos(0.7) * d.x() - std::sin(0.7) * d.y(),
                                           std::sin(0.7) * d.x() + std::cos(0.7) * d.y(), d.z());
     const HumanGeometry g = HumanGeometry::from_pose(p);
+    EXPECT_NEAR((sit.anchor_for(seat, f, g.joints, p.yaw) - seat_point).norm(), 0, 1e-12);
     EXPECT_NEAR(sit.energy(g.joints, p.yaw, seat_point), sit.log_normalizer, 1e-9);
   }
-  // Anchors survive the JSON round trip; a bad one is refused with its path.
-  EXPECT_EQ(HoiPriors::from_json_text(HoiPriors::builtin().to_json_text())[kSit].anchor, HoiPrior::Anchor::kSeat);
+  // Anchors survive the JSON round trip ("seat", the middle, still reads); a bad one is
+  // refused with its path.
+  EXPECT_EQ(HoiPriors::from_json_text(HoiPriors::builtin().to_json_text())[kSit].anchor, HoiPrior::Anchor::kSeatFront);
+  const HoiPriors middle = HoiPriors::from_json_text(R"({"actions": {"sit": {"key_joints": [0], "anchor": "seat",
+      "mean_m": [0,0,0], "cov_m2": [[1,0,0],[0,1,0],[0,0,1]]}}})");
+  EXPECT_EQ(middle[kSit].anchor, HoiPrior::Anchor::kSeat);
+  EXPECT_EQ(HoiPriors::from_json_text(middle.to_json_text())[kSit].anchor, HoiPrior::Anchor::kSeat);
+  EXPECT_NEAR((middle[kSit].anchor_for(stool, 1.0, any_joints, 0.7) - Vec3(1, 2, -0.45)).norm(), 0, 1e-12);
   try {
     HoiPriors::from_json_text(R"({"actions": {"sit": {"key_joints": [0], "anchor": "top", "mean_m": [0,0,0],
         "cov_m2": [[1,0,0],[0,1,0],[0,0,1]]}}})");
@@ -360,51 +374,82 @@ TEST(HoiPriors, SitMeasuresToTheSeatSoChairsAndStoolsOfAnyHeightFit) {
   }
 }
 
+// Which side is a seat's front, by hand: of one place, the side nearest the facing; of
+// several, the long side the sitter faces.
+TEST(HoiPriors, SeatFrontIsTheSideTheSitterFaces) {
+  const YawBox chair{Vec3(1, 2, 0), Vec3(0.5, 0.6, 0.8), 0};
+  const Vec3 m(1, 2, -0.1);
+  // Facing 0.3 rad: cos 0.955 > sin 0.296, so the +x side, 0.25 m out.
+  EXPECT_NEAR((HoiPrior::seat_front(chair, m, 0.3) - Vec3(1.25, 2, -0.1)).norm(), 0, 1e-12);
+  // Facing 2.0 rad (cos -0.416, sin 0.909): the +y side, 0.3 m out; facing pi: -x.
+  EXPECT_NEAR((HoiPrior::seat_front(chair, m, 2.0) - Vec3(1, 2.3, -0.1)).norm(), 0, 1e-12);
+  EXPECT_NEAR((HoiPrior::seat_front(chair, m, M_PI) - Vec3(0.75, 2, -0.1)).norm(), 0, 1e-12);
+  // A 2.2 x 0.9 m sofa turned 0.4 rad: facing 30 degrees off its -y normal, and even 80
+  // degrees off it (nearly along the sofa), the front is the -y long side, 0.45 m out.
+  const YawBox sofa{Vec3(1, 4, 0), Vec3(2.2, 0.9, 0.8), 0.4};
+  const Vec3 minus_y(std::sin(0.4), -std::cos(0.4), 0);
+  for (double off : {0.52, 1.40})
+    EXPECT_NEAR((HoiPrior::seat_front(sofa, Vec3(1, 4, 0), 0.4 - M_PI / 2 + off) - (Vec3(1, 4, 0) + 0.45 * minus_y)).norm(),
+                0, 1e-12)
+        << off;
+}
+
 TEST(HoiPriors, ASofaSeatsItsSitterWhereverAlongItTheySit) {
-  const HoiPrior& sit = HoiPriors::builtin()[kSit];
-  // A 2.2 m sofa turned 0.4 rad (its long axis (cos 0.4, sin 0.4)), seat at its top, and a
-  // 0.5 m chair: the sofa reaches 1.1 - 0.3 = 0.8 m either way from its middle, the
-  // chair not at all.
-  const YawBox sofa{Vec3(1, 4, -0.8), Vec3(2.2, 0.9, 0.8), 0.4};
-  const YawBox chair{Vec3(1, 4, -0.8), Vec3(0.5, 0.55, 0.8), 0.4};
-  Vec3 axis;
-  EXPECT_NEAR(HoiPrior::seat_reach(sofa, &axis), 0.8, 1e-12);
-  EXPECT_NEAR(axis.x(), std::cos(0.4), 1e-12);
-  Vec3 chair_axis;
-  EXPECT_EQ(HoiPrior::seat_reach(chair, &chair_axis), 0.0);
-  // Seated at the prior's mean offset from a place 0.5 m along the seat, facing out of
-  // the sofa (yaw 0.4 - pi/2): that place is the anchor, at the least energy.
-  auto seated_at = [&](const Vec3& place, double yaw) {
-    HumanPose p;
-    p.yaw = yaw;
-    const Vec3& d = sit.mean_m;
-    p.pelvis_in_world = place - Vec3(std::cos(yaw) * d.x() - std::sin(yaw) * d.y(),
-                                     std::sin(yaw) * d.x() + std::cos(yaw) * d.y(), d.z());
-    return HumanGeometry::from_pose(p);
-  };
-  const double yaw = 0.4 - std::acos(-1.0) / 2;
-  const Vec3 middle = sit.anchor_of(sofa, 1.0);
-  const HumanGeometry end = seated_at(middle + 0.5 * axis, yaw);
-  const Vec3 a = sit.anchor_for(sofa, 1.0, end.joints, yaw);
-  EXPECT_NEAR((a - (middle + 0.5 * axis)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR(sit.energy(end.joints, yaw, a), sit.log_normalizer, 1e-9);
-  // Beyond the seat's reach the anchor stops at its end; a chair's is its middle.
-  const HumanGeometry beyond = seated_at(middle + 1.5 * axis, yaw);
-  EXPECT_NEAR((sit.anchor_for(sofa, 1.0, beyond.joints, yaw) - (middle + 0.8 * axis)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((sit.anchor_for(chair, 1.0, end.joints, yaw) - sit.anchor_of(chair, 1.0)).norm(), 0.0, 1e-12);
-  // The anchor is the least energy along the seat for any pose, also sitting askew: no
-  // place on a fine scan of the seat scores lower.
-  Rng rng(5);
-  for (int trial = 0; trial < 200; ++trial) {
-    const double y = rng.uniform(-3.2, 3.2);
-    const HumanGeometry g = seated_at(middle + rng.uniform(-1.5, 1.5) * axis +
-                                          Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.1, 0.1)), y);
-    const double best = sit.energy(g.joints, y, sit.anchor_for(sofa, 1.0, g.joints, y));
-    for (double t = -0.8; t <= 0.8; t += 0.01) EXPECT_GE(sit.energy(g.joints, y, middle + t * axis), best - 1e-9);
+  // Both seat anchors slide along the seat: the middle's (kSeat) and the front's.
+  for (const HoiPrior::Anchor kind : {HoiPrior::Anchor::kSeat, HoiPrior::Anchor::kSeatFront}) {
+    HoiPrior sit = HoiPriors::builtin()[kSit];
+    sit.anchor = kind;
+    // A 2.2 m sofa turned 0.4 rad (its long axis (cos 0.4, sin 0.4)), seat at its top, and a
+    // 0.5 m chair: the sofa reaches 1.1 - 0.3 = 0.8 m either way from its middle, the
+    // chair not at all.
+    const YawBox sofa{Vec3(1, 4, -0.8), Vec3(2.2, 0.9, 0.8), 0.4};
+    const YawBox chair{Vec3(1, 4, -0.8), Vec3(0.5, 0.55, 0.8), 0.4};
+    Vec3 axis;
+    EXPECT_NEAR(HoiPrior::seat_reach(sofa, &axis), 0.8, 1e-12);
+    EXPECT_NEAR(axis.x(), std::cos(0.4), 1e-12);
+    Vec3 chair_axis;
+    EXPECT_EQ(HoiPrior::seat_reach(chair, &chair_axis), 0.0);
+    // Seated at the prior's mean offset from a place 0.5 m along the seat, facing out of
+    // the sofa (yaw 0.4 - pi/2): that place is the anchor, at the least energy.
+    auto seated_at = [&](const Vec3& place, double yaw) {
+      HumanPose p;
+      p.yaw = yaw;
+      const Vec3& d = sit.mean_m;
+      p.pelvis_in_world = place - Vec3(std::cos(yaw) * d.x() - std::sin(yaw) * d.y(),
+                                       std::sin(yaw) * d.x() + std::cos(yaw) * d.y(), d.z());
+      return HumanGeometry::from_pose(p);
+    };
+    const double yaw = 0.4 - std::acos(-1.0) / 2;
+    // The line the anchor slides on: through the seat's middle, or its front for a sitter
+    // facing `y`.
+    const Vec3 seat_middle = sit.anchor_of(sofa, 1.0);
+    auto line = [&](const YawBox& box, double y) {
+      const Vec3 m = sit.anchor_of(box, 1.0);
+      return kind == HoiPrior::Anchor::kSeat ? m : HoiPrior::seat_front(box, m, y);
+    };
+    const Vec3 middle = line(sofa, yaw);
+    const HumanGeometry end = seated_at(middle + 0.5 * axis, yaw);
+    const Vec3 a = sit.anchor_for(sofa, 1.0, end.joints, yaw);
+    EXPECT_NEAR((a - (middle + 0.5 * axis)).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(sit.energy(end.joints, yaw, a), sit.log_normalizer, 1e-9);
+    // Beyond the seat's reach the anchor stops at its end; a chair's is its middle.
+    const HumanGeometry beyond = seated_at(middle + 1.5 * axis, yaw);
+    EXPECT_NEAR((sit.anchor_for(sofa, 1.0, beyond.joints, yaw) - (middle + 0.8 * axis)).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((sit.anchor_for(chair, 1.0, end.joints, yaw) - line(chair, yaw)).norm(), 0.0, 1e-12);
+    // The anchor is the least energy along the seat for any pose, also sitting askew: no
+    // place on a fine scan of the seat scores lower.
+    Rng rng(5);
+    for (int trial = 0; trial < 200; ++trial) {
+      const double y = rng.uniform(-3.2, 3.2);
+      const HumanGeometry g = seated_at(seat_middle + rng.uniform(-1.5, 1.5) * axis +
+                                            Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.1, 0.1)), y);
+      const double best = sit.energy(g.joints, y, sit.anchor_for(sofa, 1.0, g.joints, y));
+      for (double t = -0.8; t <= 0.8; t += 0.01) EXPECT_GE(sit.energy(g.joints, y, line(sofa, y) + t * axis), best - 1e-9);
+    }
+    // Centre-anchored priors are untouched.
+    const HoiPrior& sit_at = HoiPriors::builtin()[kSitAt];
+    EXPECT_EQ(sit_at.anchor_for(sofa, 1.0, end.joints, yaw), sofa.center);
   }
-  // Centre-anchored priors are untouched.
-  const HoiPrior& sit_at = HoiPriors::builtin()[kSitAt];
-  EXPECT_EQ(sit_at.anchor_for(sofa, 1.0, end.joints, yaw), sofa.center);
 }
 
 // The body's seat drop (support) and the sit prior's height (interaction) are one fact.

@@ -223,6 +223,39 @@ TEST(Relations, Phase2BindsTheSitterToTheChairUnderItNotTheFartherOne) {
   EXPECT_TRUE(sit_found);
 }
 
+// A seat is near its sitter when the prior's point lies over its footprint, not only near
+// its anchor: the anchor is the middle of the side the sitter faces, which on a 2 m square
+// bed sat on in its middle, facing along it, lies 1 m to the side (beyond the 1 m match
+// radius once the seat's height differs), and which a start from 2D with the seat's yaw
+// wrong puts as far off.
+TEST(Relations, ASitterInTheMiddleOfABigBedIsMatchedToIt) {
+  Scene s = make_office_scene();
+  SceneObject& seat = s.objects[1];
+  ASSERT_EQ(seat.id, "chair1");
+  const HumanPose& pose = *s.humans[0].pose;
+  seat.label = "bed";
+  YawBox& b = *seat.box3d;
+  const double bottom = b.bottom_z();
+  b.size = Vec3(2.0, 2.0, 0.5);
+  b.center = Vec3(pose.pelvis_in_world.x(), pose.pelvis_in_world.y(), bottom + 0.25);
+  b.yaw = pose.yaw;
+  s.hoi.clear();
+  ConvertedScene c = to_problem(s, CategoryTable::builtin());
+  const HoiPrior& sit = HoiPriors::builtin()[kSit];
+  const HumanGeometry& g = c.state.humans[0];
+  const int bed = 1;
+  const Vec3 anchor = sit.anchor_for(c.state.objects[bed], c.problem.objects[bed].seat_height_fraction, g.joints, g.pose.yaw);
+  ASSERT_GT((anchor - sit.best_anchor(g.joints, g.pose.yaw)).norm(), InferOptions{}.hoi_match_radius_m);
+  match_interactions(c.state, InferOptions{}, HoiPriors::builtin(), CategoryTable::builtin(), 0, &c.problem);
+  int sit_edges = 0;
+  for (const HoiEdge& e : c.problem.hoi)
+    if (e.action == kSit) {
+      ++sit_edges;
+      EXPECT_EQ(e.object, bed);
+    }
+  EXPECT_EQ(sit_edges, 1);
+}
+
 // Someone standing at a chair, labelled `sit` as they are about to (i3DB labels such
 // frames so), cannot be sitting: the sampler keeps a person's posture, so a sit edge
 // could only drag them onto the seat. Neither matching nor top-down sampling makes one;

@@ -138,8 +138,9 @@ TEST(RealBench, PerturbedSeedOne) {
   EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.42 -> 0.45 (1.47 without the tilt move)
 }
 
-// Noise seed 1 against w/o HOI: the full model has the better pose (0.163 against 0.181
-// m), 3D IoU (0.4884 / 0.4878) and depth (0.189 / 0.192 m). With the Gaussian size prior
+// Noise seed 1 against w/o HOI: the full model has the better pose (0.162 against 0.181
+// m), 3D IoU (0.499 / 0.488) and depth (0.186 / 0.192 m); with the sit prior measured to
+// the seat's middle (before 2026-12-25) 0.163 m, 0.4884 and 0.189 m. With the Gaussian size prior
 // (before 2026-12-25) w/o HOI led 3D IoU at this seed (0.478 / 0.475); over six seeds it
 // still does (PerturbedOverSixNoiseSeeds). Before the tilt move the full model led both
 // at this seed (0.410 / 0.405).
@@ -151,10 +152,12 @@ TEST(RealBench, PerturbedSeedOneAgainstWithoutHoi) {
   EXPECT_LT(all[kFullModel].depth_m, all[kWithoutHoi].depth_m);
 }
 
-// Six seeds: the full model beats the start and w/o physics on 3D IoU, depth and pose
-// (0.486 / 0.195 m / 0.132 m against 0.437 / 0.224 m / 0.144 m; the start 0.282 / 0.284
-// m / 0.384 m), beats w/o HOI on the pose (0.137 m) and ties it on 3D IoU (0.489) and
-// depth (0.192 m); with the Gaussian size prior (before 2026-12-25) 0.475 / 0.204 m /
+// Six seeds: the full model beats the start, w/o physics and w/o HOI on 3D IoU, depth and
+// pose (0.4915 / 0.1921 m / 0.129 m against 0.441 / 0.221 m / 0.141 m and 0.4885 /
+// 0.1925 m / 0.137 m; the start 0.282 / 0.284 m / 0.384 m). With the sit prior measured
+// to the seat's middle (before 2026-12-25) the full model had 0.486 / 0.195 m / 0.132 m
+// and w/o HOI led 3D IoU (0.489) and depth (0.192 m): the prior pulled Scene04's couch
+// toward sitters who sit ahead of its centre. With the Gaussian size prior 0.475 / 0.204 m /
 // 0.134 m, w/o HOI 0.479 / 0.202 m / 0.138 m. w/o HOI had the better pose (0.138 against 0.140 m) until a person
 // standing needed a sitting posture to be matched to a seat (inference/relations.cc,
 // sitting_posture): Scene04's 00034 stands at the couch labelled `sit`. While the floor
@@ -171,23 +174,21 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
   EXPECT_LT(full.pose3d_m, start.pose3d_m - 0.1);
   EXPECT_GT(full.iou3d, no_physics.iou3d + 0.02);
   EXPECT_LT(full.depth_m, no_physics.depth_m - 0.01);
-  EXPECT_LT(std::abs(no_hoi.iou3d - full.iou3d), 0.005);
-  EXPECT_LT(std::abs(no_hoi.depth_m - full.depth_m), 0.005);
+  EXPECT_GT(full.iou3d, no_hoi.iou3d);
+  EXPECT_LT(full.depth_m, no_hoi.depth_m);
   EXPECT_LT(full.pitch_err_deg, 1.0);  // 2.37 -> 0.46 (1.51 without the tilt move)
   EXPECT_LT(full.pose3d_m, no_physics.pose3d_m);
   EXPECT_LT(full.pose3d_m, no_hoi.pose3d_m);
 }
 
 // The paper's Table 3 on these frames, over six seeds: the 30 sit interactions (Scene04's
-// couch 24, a Scene13 chair 6). From 2D the full model places the sitters better (0.361
-// -> 0.333 m; 0.401 -> 0.319 before init detected the actions ahead of the camera, when
-// w/o HOI's camera was worse) and the seat too (3D IoU 0.436 -> 0.475); from a perturbed
-// start the sitters too (0.143 -> 0.120 m; 0.164 m while the one standing at the couch in
-// Scene04's 00034, labelled `sit`, was matched to it and carried onto its seat). Known
-// shortfall, strict: from a perturbed start it gives up the seat's 3D IoU (0.580 ->
-// 0.535; 0.594 -> 0.536 with the Gaussian size prior): Scene04's sitters sit up to 0.28 m in front of the couch's centre line, and the
-// sit prior pulls the couch (its centre 0.14 -> 0.28 m off in 00044) and turns it (3 -> 14
-// degrees in 00062) toward them (docs/benchmark.md).
+// couch 24, a Scene13 chair 6). With the sit prior measured to the seat's front
+// (2026-12-25) the full model places both the sitters and the seat better on both routes:
+// from a perturbed start sitters 0.143 -> 0.105 m and seat 3D IoU 0.580 -> 0.606 (with
+// the anchor at the seat's middle it gave the seat up, 0.580 -> 0.535, pulling Scene04's
+// couch toward sitters who sit up to 0.28 m ahead of its centre); from 2D sitters 0.361
+// -> 0.351 m (0.333 about the middle: a box init placed from 2D has its front as far off
+// as its depth and yaw, so the lead is smaller there) and seat 0.436 -> 0.493 (0.475).
 TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& p = group(route("perturbed", six_seeds()), "all");
@@ -195,21 +196,23 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_EQ(p[kFullModel].type_count[kSit], 30);
   EXPECT_EQ(p[kFullModel].type_count[kSitAt], 0);
   EXPECT_LT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit] - 0.01);
-  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.025);
-  EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit]);
-  EXPECT_LT(p[kWithoutHoi].type_iou3d[kSit] - p[kFullModel].type_iou3d[kSit], 0.1);
-  EXPECT_GT(p[kWithoutHoi].type_iou3d[kSit], p[kFullModel].type_iou3d[kSit])
-      << "the sit prior no longer costs the seat from a perturbed start: make it strict";
+  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.005);
+  EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit] + 0.03);
+  EXPECT_GT(p[kFullModel].type_iou3d[kSit], p[kWithoutHoi].type_iou3d[kSit] + 0.01);
   // Every row's count is the number of its type's truth interactions; the JSON says the same.
   const nlohmann::json j = real_bench_json(six_seeds());
   EXPECT_EQ(j["routes"]["perturbed"]["all"]["full"]["by_interaction"]["sit"]["n"], 30);
 }
 
 // From 2D alone over six noise seeds (no photos' lines here: the tests run without the
-// image module): run above init on 3D IoU (0.229 -> 0.246), depth (0.418 -> 0.388 m) and
-// the pose (0.428 -> 0.368 m), the camera within 3 degrees, the full model ahead of w/o
+// image module): run above init on 3D IoU (0.229 -> 0.248), depth (0.418 -> 0.387 m) and
+// the pose (0.428 -> 0.375 m), the camera within 3 degrees, the full model ahead of w/o
 // physics on 3D IoU and depth and of both ablations on the pose (w/o HOI 0.385 m); known
-// shortfall, strict: people +0.210 m too far (init +0.327). With the Gaussian size prior
+// shortfall, strict: people +0.225 m too far (init +0.327). With the sit prior measured
+// to the seat's middle (before 2026-12-25): 0.246, 0.388 m, 0.368 m, +0.210 m (the front
+// of a seat init placed from 2D is off by its depth and yaw errors too, and Scene13's
+// 00252, sitting across the couch with the couch's yaw 20-60 degrees off, lost most:
+// docs/benchmark.md). With the Gaussian size prior
 // (before 2026-12-25): 0.229 -> 0.242, 0.394 m, 0.368 m, +0.212 m.
 // Before init detected the actions ahead of the camera (people without actions left out
 // of its evidence): 0.216 -> 0.229, 0.466 -> 0.441 m, 0.466 -> 0.379 m, +0.187 m.
@@ -243,7 +246,8 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   // with an adult's stature prior, a tie: 0.207 -> 0.209).
   EXPECT_GT(run.iou3d, init.iou3d + 0.01);
   EXPECT_LT(run.depth_m, init.depth_m - 0.02);
-  // 0.415 -> 0.339 m (0.318 with the Gaussian size prior; over six seeds 0.368 with either).
+  // 0.415 -> 0.344 m (0.339 with the sit prior measured to the seat's middle, 0.318 with the
+  // Gaussian size prior; over six seeds 0.375 m, 0.368 with either of those).
   EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.07);
   EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.6 -> 11.1 px
   EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.59
@@ -253,14 +257,14 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   // 0.160 m, 0.192 with each object counted on its own.
   EXPECT_LT(init.camera_height_err_m, 0.18);
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
-  // Against w/o HOI at this seed the full model has the better pose (0.339 / 0.365 m; a
+  // Against w/o HOI at this seed the full model has the better pose (0.344 / 0.365 m; a
   // tie, 0.318 / 0.317 m, with the Gaussian size prior); over six seeds too
-  // (FromObservationsOverSixNoiseSeeds: 0.368 / 0.385 m).
+  // (FromObservationsOverSixNoiseSeeds: 0.375 / 0.385 m).
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m - 0.01);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
   // Known shortfalls, strict: run gives up 0.9 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.898; 0.889 with the Gaussian size prior); people stand +0.172 m too far at
-  // this seed (+0.133 with the Gaussian size prior, +0.210 over six with the Student-t and
+  // (0.907 -> 0.899; 0.889 with the Gaussian size prior); people stand +0.172 m too far at
+  // this seed (+0.133 with the Gaussian size prior, +0.225 over six with the Student-t and
   // +0.212 with the Gaussian; init +0.303; +0.087 before init detected the actions ahead
   // of the camera, +0.399 with an adult's stature prior), as the camera is placed 0.15 m
   // too high: i3DB's furniture stands 0.87 of SUN RGB-D's heights over the floor its

@@ -57,7 +57,8 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
   // The published benchmark's scenes, pinned: the first 20 of seeds 1.. (gt, obs, init
   // of each) with the category table from SUN RGB-D and i3DB (2026-12-18) and the sit prior
   // measured to the seat's place under the pelvis (2026-12-22), its people at the stature
-  // measured on i3DB's skeletons (2026-12-24). The default
+  // measured on i3DB's skeletons (2026-12-24), sitters placed by the sit prior measured to
+  // the seat's front (2026-12-25). The default
   // world draws from the model's own tables, so this value changes, rightly, when
   // data/categories.json, data/hoi_priors.json or the pose library change: re-measure
   // docs/benchmark.md then and pin the new value. Nothing else may move it.
@@ -67,14 +68,14 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
     const SynthScene s = generate_scene(SynthOptions{}, i);
     h = fnv1a(fnv1a(fnv1a(h, s.truth_text), s.observations_text), s.initial_text);
   }
-  EXPECT_EQ(h, 0x9b359a1b23a84d7aULL);
+  EXPECT_EQ(h, 0xb9e97673a5bae285ULL);
   // A few values of scene_000001, to see what moved when the checksum does.
   const Scene t = generate_scene(SynthOptions{}, 0).truth;
   EXPECT_DOUBLE_EQ(t.layout->size.x(), 5.391152071344862);
   ASSERT_EQ(t.objects[0].label, "table");
   EXPECT_DOUBLE_EQ(t.objects[0].box3d->size.z(), 0.99886750410428538);
   EXPECT_DOUBLE_EQ(t.objects[0].box3d->center.y(), 2.9864143850366029);
-  EXPECT_DOUBLE_EQ(t.humans[0].pose->pelvis_in_world.x(), 0.38163439564306728);
+  EXPECT_DOUBLE_EQ(t.humans[0].pose->pelvis_in_world.x(), 0.29396158399326816);
   EXPECT_FALSE(t.meta.contains("world"));
 }
 

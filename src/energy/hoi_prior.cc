@@ -71,10 +71,43 @@ Vec3 HoiPrior::seat_place_toward(const YawBox& box, const Vec3& middle, const Ve
   return middle + std::clamp(axis.dot(point - middle), -reach, reach) * axis;
 }
 
+Vec3 HoiPrior::seat_front(const YawBox& box, const Vec3& middle, double person_yaw) {
+  double s, c, fs, fc;
+  cached_sincos(box.yaw, &s, &c);
+  cached_sincos(person_yaw, &fs, &fc);
+  const Vec3 ex(c, s, 0), ey(-s, c, 0), facing(fc, fs, 0);
+  const double sx = 0.5 * std::abs(box.size.x()), sy = 0.5 * std::abs(box.size.y());
+  Vec3 axis;
+  Vec3 normal;
+  double half;
+  if (seat_reach(box, &axis) > 0) {
+    // seat_reach's long axis is x when x is the longer side: the front is then a y side.
+    const bool along_x = sx >= sy;
+    normal = along_x ? ey : ex;
+    half = along_x ? sy : sx;
+  } else {
+    const bool x_side = std::abs(ex.dot(facing)) >= std::abs(ey.dot(facing));
+    normal = x_side ? ex : ey;
+    half = x_side ? sx : sy;
+  }
+  if (normal.dot(facing) < 0) normal = -normal;
+  return middle + half * normal;
+}
+
+YawBox HoiPrior::placed_at_anchor(YawBox box, const Vec3& anchor_point, double seat_height_fraction,
+                                  const Joints3& joints, double yaw) const {
+  // anchor_for moves with the box but for the slide along a long seat, which the shift can
+  // change; a second pass settles it (within the seat's reach it is exact after one).
+  for (int pass = 0; pass < 2; ++pass)
+    box.center += anchor_point - anchor_for(box, seat_height_fraction, joints, yaw);
+  return box;
+}
+
 Vec3 HoiPrior::anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints,
                           double yaw) const {
-  const Vec3 middle = anchor_of(box, seat_height_fraction);
-  if (anchor != Anchor::kSeat) return middle;
+  if (anchor == Anchor::kCenter) return box.center;
+  const Vec3 seat = anchor_of(box, seat_height_fraction);
+  const Vec3 middle = anchor == Anchor::kSeatFront ? seat_front(box, seat, yaw) : seat;
   Vec3 axis;
   const double reach = seat_reach(box, &axis);
   if (!(reach > 0)) return middle;
@@ -137,8 +170,11 @@ HoiPriors HoiPriors::from_json(const nlohmann::json& doc) {
       if (p.key_joints.empty()) fail(path + "/key_joints", "empty");
       p.nearest = entry.value("combine", std::string("mean")) == "nearest";
       const std::string anchor = entry.value("anchor", std::string("center"));
-      if (anchor != "center" && anchor != "seat") fail(path + "/anchor", "must be \"center\" or \"seat\"");
-      p.anchor = anchor == "seat" ? HoiPrior::Anchor::kSeat : HoiPrior::Anchor::kCenter;
+      if (anchor != "center" && anchor != "seat" && anchor != "seat_front")
+        fail(path + "/anchor", "must be \"center\", \"seat\" or \"seat_front\"");
+      p.anchor = anchor == "seat"         ? HoiPrior::Anchor::kSeat
+                 : anchor == "seat_front" ? HoiPrior::Anchor::kSeatFront
+                                          : HoiPrior::Anchor::kCenter;
       const auto mean = entry.at("mean_m").get<std::vector<double>>();
       const auto cov = entry.at("cov_m2").get<std::vector<std::vector<double>>>();
       if (mean.size() != 3) fail(path + "/mean_m", "needs 3 numbers");
@@ -172,7 +208,9 @@ std::string HoiPriors::to_json_text() const {
     nlohmann::json e;
     e["key_joints"] = p.key_joints;
     e["combine"] = p.nearest ? "nearest" : "mean";
-    e["anchor"] = p.anchor == HoiPrior::Anchor::kSeat ? "seat" : "center";
+    e["anchor"] = p.anchor == HoiPrior::Anchor::kSeat        ? "seat"
+                  : p.anchor == HoiPrior::Anchor::kSeatFront ? "seat_front"
+                                                             : "center";
     e["mean_m"] = {p.mean_m.x(), p.mean_m.y(), p.mean_m.z()};
     nlohmann::json cov = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) cov.push_back({p.cov_m2(r, 0), p.cov_m2(r, 1), p.cov_m2(r, 2)});

@@ -29,8 +29,12 @@ struct HoiPrior {
   // (bottom + ObjectObservation::seat_height_fraction x height), so that one offset fits
   // chairs, stools, benches and beds alike: a sitter's pelvis is a fixed 0.1 m above the
   // seat, while the box centre lies anywhere from 0.1 m (a chair, whose box holds the
-  // backrest) to 0.5 m (a bar stool) below it.
-  enum class Anchor { kCenter, kSeat };
+  // backrest) to 0.5 m (a bar stool) below it. kSeatFront ("seat_front"): that seat
+  // point moved to the middle of the box's side the sitter faces (see seat_front): a
+  // sitter's knees are at a seat's front, so the pelvis sits about a thigh behind it,
+  // whatever the box holds behind the sitter (a backrest, cushions: i3DB's couch sitters
+  // sit 0.18-0.29 m ahead of its centre, its armchair sitter 0.09 m behind).
+  enum class Anchor { kCenter, kSeat, kSeatFront };
   Anchor anchor = Anchor::kCenter;
   Mat3 cov_m2 = Mat3::Identity() * 0.01;
   std::vector<std::string> categories;  // object categories the action pairs with
@@ -40,8 +44,9 @@ struct HoiPrior {
   double log_normalizer = 0.0;  // log((2 pi)^3 det cov) / 2
   void finalize();
 
-  // The anchor point of a box (world frame, metres); seat_height_fraction as in
-  // ObjectObservation.
+  // The anchor point of a box (world frame, metres) before any person is considered:
+  // the centre (kCenter) or the seat's middle (the seat anchors); seat_height_fraction as
+  // in ObjectObservation.
   Vec3 anchor_of(const YawBox& box, double seat_height_fraction) const {
     if (anchor == Anchor::kCenter) return box.center;
     return Vec3(box.center.x(), box.center.y(), box.bottom_z() + seat_height_fraction * box.size.z());
@@ -49,8 +54,9 @@ struct HoiPrior {
   // The anchor point for one person (world frame, metres): for kSeat, anchor_of's point
   // moved along the seat's long axis, within seat_reach of its middle, to where this
   // person's energy is least (a sofa seats three, a bench a row: a sitter at one end is
-  // not pulled to the middle, nor the sofa to the sitter). kSeat priors take the mean of
-  // their key joints. For kCenter, the box centre.
+  // not pulled to the middle, nor the sofa to the sitter); for kSeatFront the same from
+  // seat_front's point. Seat priors take the mean of their key joints. For kCenter, the
+  // box centre.
   Vec3 anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints_in_world,
                   double person_yaw) const;
   // The seat's long horizontal axis (world frame, unit) and how far along it from the
@@ -61,13 +67,18 @@ struct HoiPrior {
   // at whatever height the caller takes) moved along the long axis toward it, within
   // seat_reach.
   static Vec3 seat_place_toward(const YawBox& box, const Vec3& middle, const Vec3& point);
+  // The middle of the side of `box` that a person facing `person_yaw` (world, rad) faces,
+  // at the height of `middle` (a point on the box's vertical axis, world frame): on a seat
+  // of several places (seat_reach > 0) the long side nearer the facing, since one sits
+  // across a sofa; on a seat of one place, of the four sides the one whose outward normal
+  // is nearest the facing.
+  static Vec3 seat_front(const YawBox& box, const Vec3& middle, double person_yaw);
   // Half the width of one place on a seat (m): a sofa cushion is 0.5-0.65 m wide.
   static constexpr double kSeatHalfWidthM = 0.3;
-  // The centre of a box of height `height_m` whose anchor point is `anchor_point`.
-  Vec3 center_for_anchor(const Vec3& anchor_point, double height_m, double seat_height_fraction) const {
-    if (anchor == Anchor::kCenter) return anchor_point;
-    return anchor_point - Vec3(0, 0, (seat_height_fraction - 0.5) * height_m);
-  }
+  // `box` moved so that its anchor point for this person (anchor_for) is `anchor_point`
+  // (world frame): how a box made top-down is put where the prior wants it.
+  YawBox placed_at_anchor(YawBox box, const Vec3& anchor_point, double seat_height_fraction,
+                          const Joints3& joints_in_world, double person_yaw) const;
 
   // -log N(offset; mean, cov) for an offset in the person frame.
   double energy(const Vec3& offset_in_person) const;
@@ -75,7 +86,7 @@ struct HoiPrior {
   double energy(const Joints3& joints_in_world, double person_yaw,
                 const Vec3& object_anchor_in_world) const;
   // The anchor point (world frame) that minimises the energy: the mean offset placed in
-  // the world; center_for_anchor turns it into a box centre.
+  // the world; placed_at_anchor puts a box there.
   Vec3 best_anchor(const Joints3& joints_in_world, double person_yaw) const;
 };
 

@@ -85,8 +85,9 @@ struct InferOptions {
                                      // choice considers, as a factor of the distance
   int support_reselect_every = 2000; // proposals between support re-choices (0: never)
   double hoi_action_threshold = 0.5; // action probability for phase 2 matching
-  double hoi_match_radius_m = 1.0;   // farthest object centre from the prior's best
-                                     // place that a match accepts ("or none")
+  double hoi_match_radius_m = 1.0;   // farthest object anchor (a seat: its footprint)
+                                     // from the prior's best place that a match
+                                     // accepts ("or none")
   double top_down_threshold = 0.6;   // action probability for phase 4 sampling
   // Where an interaction factor levels off, in nats above its minimum (0: the paper's
   // pure Gaussian; 4.5: at 3 standard deviations); see energy/hoi.h.

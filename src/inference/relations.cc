@@ -228,6 +228,19 @@ int settle_on_supports(const Problem& problem, const InferOptions& options, Ener
   return moved_count;
 }
 
+namespace {
+
+// Horizontal distance (m) from `point` to the footprint of `box`; 0 over it.
+double footprint_distance(const YawBox& box, const Vec3& point) {
+  const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+  const Vec3 d = point - box.center;
+  const double x = std::abs(c * d.x() + s * d.y()) - 0.5 * std::abs(box.size.x());
+  const double y = std::abs(-s * d.x() + c * d.y()) - 0.5 * std::abs(box.size.y());
+  return std::hypot(std::max(x, 0.0), std::max(y, 0.0));
+}
+
+}  // namespace
+
 int match_interactions(const SceneState& state, const InferOptions& options,
                        const HoiPriors& priors, const CategoryTable& categories, int fixed_edges,
                        Problem* problem) {
@@ -254,7 +267,12 @@ int match_interactions(const SceneState& state, const InferOptions& options,
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
         const Vec3 anchor =
             prior.anchor_for(state.objects[i], problem->objects[i].seat_height_fraction, g.joints, g.pose.yaw);
-        if ((anchor - best).norm() > options.hoi_match_radius_m) continue;
+        // A seat is near when the prior's point lies near its footprint: a seat's anchor
+        // moves with its yaw (the side one faces), which a start from 2D may have wrong.
+        const double gap = prior.anchor == HoiPrior::Anchor::kCenter
+                               ? (anchor - best).norm()
+                               : footprint_distance(state.objects[i], best);
+        if (gap > options.hoi_match_radius_m) continue;
         const double k = prior.energy(g.joints, g.pose.yaw, anchor);
         candidates.push_back({k, h, action, i});
       }
@@ -303,9 +321,9 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       set_category_priors(c, &obs);
       YawBox box;
       box.size = c.size_mean_m;
-      box.center = priors[action].center_for_anchor(priors[action].best_anchor(g.joints, g.pose.yaw), box.size.z(),
-                                                    obs.seat_height_fraction);
       box.yaw = g.pose.yaw;
+      box = priors[action].placed_at_anchor(box, priors[action].best_anchor(g.joints, g.pose.yaw),
+                                            obs.seat_height_fraction, g.joints, g.pose.yaw);
       obs.score = problem->humans[h].actions[a];
       // Objects come before humans in the node numbering; appending an object shifts
       // the human nodes, which is why the caller rebinds and re-chooses support next.

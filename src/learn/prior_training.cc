@@ -74,6 +74,7 @@ ojson sit_entry(const ojson& current, const SitMeasurement& m, const SitPriorOpt
   for (const auto& [k, v] : current.items()) {
     if (k == "mean_m") e[k] = vec_json(mean);
     else if (k == "cov_m2") e[k] = ojson{{var.x(), 0, 0}, {0, var.y(), 0}, {0, 0, var.z()}};
+    else if (k == "anchor") e[k] = "seat_front";  // what the offsets are measured to
     else if (k != "provenance") e[k] = v;
   }
   std::map<std::string, int> frames_per_recording;
@@ -93,14 +94,16 @@ ojson sit_entry(const ojson& current, const SitMeasurement& m, const SitPriorOpt
                       fixed_text(o.low_margin_m, 2) + " m of the lowest over +-" + std::to_string(o.low_half_window) +
                       " frames) " + std::to_string(m.settled) +
                       ", over a seat part " + std::to_string(m.frames.size());
-  prov["offset"] = "anchor minus pelvis in the person frame; anchor = the object box's centre at bottom + "
+  prov["offset"] = "anchor minus pelvis in the person frame; anchor (\"seat_front\") = the middle of the object "
+                   "box's side the sitter faces (a long side on a seat of several places), at bottom + "
                    "seat_height_fraction x height, moved along the seat's long axis to under the pelvis on a seat of "
                    "several places (1.2 m long or more; up to half its length less 0.3 m: HoiPrior::anchor_for); "
                    "frames weighted 1 / frames of their seat visit; lateral mean 0 "
                    "and spread the rms of y (seats are left-right symmetric)";
   prov["measured_mean_m"] = vec_json(Vec3(round_to(m.mean_m.x(), 3), round_to(m.mean_m.y(), 3), round_to(m.mean_m.z(), 3)));
   prov["measured_std_m"] = vec_json(Vec3(round_to(m.std_m.x(), 3), round_to(m.std_m.y(), 3), round_to(m.std_m.z(), 3)));
-  prov["combined_with"] = "the hand-set prior (holistic 0.1) " + fixed_text(o.hand_mean_m.x(), 2) + ", " +
+  prov["combined_with"] = "a hand-set, anthropometric prior (learn/sit_prior.h: the hip joint about 0.3 m behind "
+                          "a seat's front) " + fixed_text(o.hand_mean_m.x(), 2) + ", " +
                           fixed_text(o.hand_mean_m.y(), 2) + ", " + fixed_text(o.hand_mean_m.z(), 2) + " m, spreads " +
                           fixed_text(o.hand_std_m.x(), 3) + ", " + fixed_text(o.hand_std_m.y(), 3) + ", " +
                           fixed_text(o.hand_std_m.z(), 3) + " m, weighted as " + fixed_text(o.hand_visits, 0) +
@@ -266,7 +269,7 @@ PriorTrainingResult train_priors(const PriorTrainingOptions& o) {
 
   ojson h;
   std::ostringstream hp;
-  hp << "Offsets from the key joint to the object's anchor (sit: the seat, anchor \"seat\"; see "
+  hp << "Offsets from the key joint to the object's anchor (sit: the seat's front, anchor \"seat_front\"; see "
         "energy/hoi_prior.h) in the person frame (+x forward, +y left, +z up, metres). sit: measured on i3DB ("
      << out.sit.frames.size() << " frames, " << out.sit.episodes << " seat visits";
   for (const std::string& r : out.recordings) hp << ", " << r;

@@ -160,11 +160,12 @@ SitMeasurement measure_sitting(const std::vector<I3dbRecording>& recordings, con
       const YawBox& box = obj.box_in_world;
       const double bottom = box.bottom_z() + std::min(obj.parts_bottom_above_floor_m, 0.0);
       const Vec3 middle(box.center.x(), box.center.y(), bottom + fraction * (box.top_z() - bottom));
-      // On a seat of several places, the place the person sits on: the middle moved along
-      // the seat's long axis under the pelvis, as far as the seat reaches (the energy's
-      // HoiPrior::anchor_for; a sofa's end sitter is not an offset from its middle).
-      const Vec3 anchor = HoiPrior::seat_place_toward(box, middle, pelvis);
+      // The seat's front, the side the sitter faces (HoiPrior::seat_front), and on a seat
+      // of several places the place the person sits on: moved along the seat's long axis
+      // under the pelvis, as far as the seat reaches (the energy's HoiPrior::anchor_for; a
+      // sofa's end sitter is not an offset from its middle).
       const HumanPose pose = HumanPose::from_joints(c.joints);
+      const Vec3 anchor = HoiPrior::seat_place_toward(box, HoiPrior::seat_front(box, middle, pose.yaw), pelvis);
       I3dbSitFrame s;
       s.recording = r.name;
       s.object = obj.group;

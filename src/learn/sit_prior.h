@@ -42,13 +42,17 @@ struct SitPriorOptions {
   // The smallest standard deviation written per axis (metres): a handful of seat visits
   // can show almost no spread along an axis that real sitters do vary along.
   double min_std_m = 0.03;
-  // The measurement is combined with the hand-set prior it replaces (holistic 0.1: the
-  // seat centre 0.08 m in front of the pelvis, the pelvis 0.10 m above the seat; spreads
-  // 0.11, 0.10, 0.077 m) as that prior's weight in seat visits: a handful of visits (four
-  // in ../shared/data, two of them on one long couch) cannot fix where on a seat people
-  // sit, nor how far that varies.
-  Vec3 hand_mean_m = Vec3(0.08, 0.0, -0.10);
-  Vec3 hand_std_m = Vec3(0.11, 0.10, 0.077);
+  // The measurement is combined with a hand-set prior as that prior's weight in seat
+  // visits: a handful of visits (four in ../shared/data, two of them on one long couch)
+  // cannot fix where on a seat people sit, nor how far that varies. The hand-set prior is
+  // anthropometric, about the seat's front (HoiPrior::Anchor::kSeatFront): an adult's
+  // buttock-to-knee-back length is about 0.49 m (0.43-0.55 m, 5th-95th percentile), the
+  // hip joint some 0.12 m ahead of the buttock, and a seat's front a few centimetres
+  // short of the knee's back, so the pelvis sits about 0.30 m behind the front, give or
+  // take 0.10 m of sitting forward or back; the pelvis 0.10 m above the seat (holistic
+  // 0.1's figure; spreads 0.10 and 0.077 m as there).
+  Vec3 hand_mean_m = Vec3(0.30, 0.0, -0.10);
+  Vec3 hand_std_m = Vec3(0.10, 0.10, 0.077);
   double hand_visits = 4.0;
   bool validate(std::string* error) const;
 };

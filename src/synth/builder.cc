@@ -59,11 +59,12 @@ Camera make_camera(double focal, int w, int h, double pitch) {
   return c;
 }
 
-// The pelvis of a person sitting on `seat` facing along the seat's +x, from the sit prior.
+// The pelvis of a person sitting on `seat` facing along the seat's +x, from the sit prior
+// (its offset reaches the seat's front, HoiPrior::seat_front).
 Vec3 pelvis_on(const YawBox& seat, const std::string& label) {
   const HoiPrior& sit = HoiPriors::builtin()[kSit];
   const CategoryTable& cats = CategoryTable::builtin();
-  Vec3 pelvis = seat.center - rotate_z(sit.mean_m, seat.yaw);
+  Vec3 pelvis = HoiPrior::seat_front(seat, seat.center, seat.yaw) - rotate_z(sit.mean_m, seat.yaw);
   pelvis.z() = seat.bottom_z() + cats[cats.find(label)].seat_height_fraction * seat.size.z() +
                kSeatDropM;
   return pelvis;

@@ -240,7 +240,7 @@ bool RoomBuilder::add_person(int k) {
   Vec3 sit_target = Vec3::Zero(), at_target = Vec3::Zero();
   double base_yaw = 0;
   Vec3 base_pelvis = Vec3::Zero();
-  Vec3 seat_place = Vec3::Zero();  // the seat's centre, moved to the place sat on
+  Vec3 seat_place = Vec3::Zero();  // the seat's front, at the place sat on
   if (sitting) {
     const YawBox& s = *scene_.objects[seat].box3d;
     const std::string& l = scene_.objects[seat].label;
@@ -260,6 +260,8 @@ bool RoomBuilder::add_person(int k) {
       at_target = draw_offset(priors[kSitAt], options_.hoi_spread, rng_);
     }
     base_yaw += 0.05 * clipped_normal(rng_);
+    // The sit prior measures to the front of the seat (HoiPrior::Anchor::kSeatFront).
+    seat_place = HoiPrior::seat_front(s, seat_place, base_yaw);
     sit_target = draw_offset(priors[kSit], options_.hoi_spread, rng_);
     base_pelvis = seat_place - rotate_z(sit_target, base_yaw);
     // Default world: unscaled offsets, as a document keeps world joints only and reads

@@ -269,7 +269,10 @@ bool RoomBuilder::place_chair_at(int table, double side_offset, bool front_side)
                     options_.hoi_spread * std::sqrt(priors[kSitAt].cov_m2(0, 0)) * clipped_normal(rng_);
   for (double d = d0; d < d0 + 0.6; d += 0.02) {
     const Vec3 pelvis = t.center + lateral - f * d;
-    const YawBox b = resting(pelvis + f * priors[kSit].mean_m.x(), size, yaw, floor_);
+    // The sit prior's offset reaches the chair's front (HoiPrior::Anchor::kSeatFront),
+    // its +x side, which faces the table.
+    const Vec3 front = pelvis + f * priors[kSit].mean_m.x();
+    const YawBox b = resting(front - 0.5 * size.x() * Vec3(std::cos(yaw), std::sin(yaw), 0), size, yaw, floor_);
     if (intersection_volume(b, t) > 1e-9) continue;
     if (!inside_room(b) || collides(b, 0.02, {table}) || !in_view(b)) return false;
     const int idx = add_object("chair", b, "floor");
