@@ -447,9 +447,47 @@ TEST(HoiPriors, ASofaSeatsItsSitterWhereverAlongItTheySit) {
       for (double t = -0.8; t <= 0.8; t += 0.01) EXPECT_GE(sit.energy(g.joints, y, line(sofa, y) + t * axis), best - 1e-9);
     }
     // Centre-anchored priors are untouched.
-    const HoiPrior& sit_at = HoiPriors::builtin()[kSitAt];
-    EXPECT_EQ(sit_at.anchor_for(sofa, 1.0, end.joints, yaw), sofa.center);
+    const HoiPrior& read = HoiPriors::builtin()[kRead];
+    ASSERT_EQ(read.anchor, HoiPrior::Anchor::kCenter);
+    EXPECT_EQ(read.anchor_for(sofa, 1.0, end.joints, yaw), sofa.center);
   }
+}
+
+// sit_at measures to the table top's edge nearest the sitter, by hand: a 1.6 x 0.8 x 0.75
+// m table at the origin (top at z 0.375), turned 0.3 rad; a sitter facing it across its
+// depth (yaw 0.3 + pi/2, so facing +y of the table) sits at its -y edge, whose places
+// reach 0.8 - 0.3 = 0.5 m either way along it; a sitter facing along its length sits at
+// an end, whose 0.8 m reach 0.4 - 0.3 = 0.1 m.
+TEST(HoiPriors, SitAtMeasuresToTheTablesNearEdge) {
+  const HoiPrior& at = HoiPriors::builtin()[kSitAt];
+  ASSERT_EQ(at.anchor, HoiPrior::Anchor::kTableEdge);
+  const YawBox table{Vec3(0, 0, 0), Vec3(1.6, 0.8, 0.75), 0.3};
+  const Vec3 ex(std::cos(0.3), std::sin(0.3), 0), ey(-std::sin(0.3), std::cos(0.3), 0);
+  Vec3 along;
+  double reach;
+  const Vec3 edge = HoiPrior::table_edge(table, 0.3 + M_PI / 2, &along, &reach);
+  EXPECT_NEAR((edge - (Vec3(0, 0, 0.375) - 0.4 * ey)).norm(), 0, 1e-12);
+  EXPECT_NEAR(std::abs(along.dot(ex)), 1.0, 1e-12);
+  EXPECT_NEAR(reach, 0.5, 1e-12);
+  const Vec3 end = HoiPrior::table_edge(table, 0.3 + M_PI, &along, &reach);
+  EXPECT_NEAR((end - (Vec3(0, 0, 0.375) + 0.8 * ex)).norm(), 0, 1e-12);
+  EXPECT_NEAR(reach, 0.1, 1e-12);
+  // A sitter 0.3 m along the edge from its middle, at the prior's mean offset from the
+  // edge there: that place is the anchor, at the least energy.
+  HumanPose p;
+  p.yaw = 0.3 + M_PI / 2;
+  const Vec3 place = edge + 0.3 * ex;
+  const Vec3& d = at.mean_m;
+  p.pelvis_in_world = place - Vec3(std::cos(p.yaw) * d.x() - std::sin(p.yaw) * d.y(),
+                                   std::sin(p.yaw) * d.x() + std::cos(p.yaw) * d.y(), d.z());
+  const HumanGeometry g = HumanGeometry::from_pose(p);
+  EXPECT_NEAR((at.anchor_for(table, 1.0, g.joints, p.yaw) - place).norm(), 0, 1e-9);
+  EXPECT_NEAR(at.energy(g.joints, p.yaw, at.anchor_for(table, 1.0, g.joints, p.yaw)), at.log_normalizer, 1e-9);
+  // A coffee table's top at knee height (0.4 m lower, same place) scores beyond the
+  // robust factor's cap of 4.5 nats: phase 2 leaves it unmatched (inference_test).
+  YawBox low = table;
+  low.center.z() -= 0.4;
+  EXPECT_GT(at.energy(g.joints, p.yaw, at.anchor_for(low, 1.0, g.joints, p.yaw)) - at.log_normalizer, 4.5);
 }
 
 // The body's seat drop (support) and the sit prior's height (interaction) are one fact.

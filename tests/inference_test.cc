@@ -256,6 +256,34 @@ TEST(Relations, ASitterInTheMiddleOfABigBedIsMatchedToIt) {
   EXPECT_EQ(sit_edges, 1);
 }
 
+// The office's sitter at a coffee table instead of the desk: its top 0.35 m lower, at knee
+// height. A table one cannot sit at is left unmatched (its edge would score beyond the
+// robust factor's cap), and top-down sampling makes no desk inside it.
+TEST(Relations, NoSitAtEdgeToACoffeeTableAndNoDeskMadeInsideIt) {
+  for (const bool low : {false, true}) {
+    Scene s = make_office_scene();
+    SceneObject& desk = s.objects[0];
+    ASSERT_EQ(desk.id, "desk1");
+    if (low) {
+      desk.label = "coffee_table";
+      desk.box3d->size.z() -= 0.35;
+      desk.box3d->center.z() -= 0.175;
+    }
+    s.hoi.clear();
+    ConvertedScene c = to_problem(s, CategoryTable::builtin());
+    match_interactions(c.state, InferOptions{}, HoiPriors::builtin(), CategoryTable::builtin(), 0, &c.problem);
+    int at_edges = 0;
+    for (const HoiEdge& e : c.problem.hoi) at_edges += e.action == kSitAt;
+    EXPECT_EQ(at_edges, low ? 0 : 1) << (low ? "coffee table" : "desk");
+    if (!low) continue;
+    const int objects = c.problem.num_objects();
+    const std::vector<TopDownObject> made =
+        sample_top_down(InferOptions{}, HoiPriors::builtin(), CategoryTable::builtin(), &c.state, &c.problem);
+    for (const TopDownObject& t : made) EXPECT_NE(t.action, kSitAt) << "a table was made inside the coffee table";
+    EXPECT_EQ(c.problem.num_objects(), objects + static_cast<int>(made.size()));
+  }
+}
+
 // Someone standing at a chair, labelled `sit` as they are about to (i3DB labels such
 // frames so), cannot be sitting: the sampler keeps a person's posture, so a sit edge
 // could only drag them onto the seat. Neither matching nor top-down sampling makes one;

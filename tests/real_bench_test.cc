@@ -187,8 +187,10 @@ TEST(RealBench, PerturbedOverSixNoiseSeeds) {
 // from a perturbed start sitters 0.143 -> 0.105 m and seat 3D IoU 0.580 -> 0.606 (with
 // the anchor at the seat's middle it gave the seat up, 0.580 -> 0.535, pulling Scene04's
 // couch toward sitters who sit up to 0.28 m ahead of its centre); from 2D sitters 0.361
-// -> 0.351 m (0.333 about the middle: a box init placed from 2D has its front as far off
-// as its depth and yaw, so the lead is smaller there) and seat 0.436 -> 0.493 (0.475).
+// -> 0.278 m and seat 0.436 -> 0.510 (0.333 m and 0.475 about the seat's middle, and
+// with the sit_at edge that init's detected actions matched to Scene04's coffee table
+// pulling its top up to elbow height; 0.351 m and 0.493 with the seat's front and that
+// edge).
 TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   HOLISTIC_REQUIRE_SHARED();
   const auto& p = group(route("perturbed", six_seeds()), "all");
@@ -196,7 +198,7 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
   EXPECT_EQ(p[kFullModel].type_count[kSit], 30);
   EXPECT_EQ(p[kFullModel].type_count[kSitAt], 0);
   EXPECT_LT(p[kFullModel].type_pose3d_m[kSit], p[kWithoutHoi].type_pose3d_m[kSit] - 0.01);
-  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.005);
+  EXPECT_LT(o[kFullModel].type_pose3d_m[kSit], o[kWithoutHoi].type_pose3d_m[kSit] - 0.05);
   EXPECT_GT(o[kFullModel].type_iou3d[kSit], o[kWithoutHoi].type_iou3d[kSit] + 0.03);
   EXPECT_GT(p[kFullModel].type_iou3d[kSit], p[kWithoutHoi].type_iou3d[kSit] + 0.01);
   // Every row's count is the number of its type's truth interactions; the JSON says the same.
@@ -205,14 +207,13 @@ TEST(RealBench, SitInteractionsOverSixNoiseSeeds) {
 }
 
 // From 2D alone over six noise seeds (no photos' lines here: the tests run without the
-// image module): run above init on 3D IoU (0.229 -> 0.248), depth (0.418 -> 0.387 m) and
-// the pose (0.428 -> 0.375 m), the camera within 3 degrees, the full model ahead of w/o
+// image module): run above init on 3D IoU (0.229 -> 0.246), depth (0.418 -> 0.396 m) and
+// the pose (0.428 -> 0.361 m), the camera within 3 degrees, the full model ahead of w/o
 // physics on 3D IoU and depth and of both ablations on the pose (w/o HOI 0.385 m); known
-// shortfall, strict: people +0.225 m too far (init +0.327). With the sit prior measured
-// to the seat's middle (before 2026-12-25): 0.246, 0.388 m, 0.368 m, +0.210 m (the front
-// of a seat init placed from 2D is off by its depth and yaw errors too, and Scene13's
-// 00252, sitting across the couch with the couch's yaw 20-60 degrees off, lost most:
-// docs/benchmark.md). With the Gaussian size prior
+// shortfall, strict: people +0.207 m too far (init +0.327). With the sit prior measured
+// to the seat's middle and sit_at to the table's centre (before 2026-12-25): 0.246, 0.388
+// m, 0.368 m, +0.210 m; with the seat's front but sit_at still to the centre: 0.248,
+// 0.387 m, 0.375 m, +0.225 m (docs/benchmark.md). With the Gaussian size prior
 // (before 2026-12-25): 0.229 -> 0.242, 0.394 m, 0.368 m, +0.212 m.
 // Before init detected the actions ahead of the camera (people without actions left out
 // of its evidence): 0.216 -> 0.229, 0.466 -> 0.441 m, 0.466 -> 0.379 m, +0.187 m.
@@ -246,8 +247,8 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   // with an adult's stature prior, a tie: 0.207 -> 0.209).
   EXPECT_GT(run.iou3d, init.iou3d + 0.01);
   EXPECT_LT(run.depth_m, init.depth_m - 0.02);
-  // 0.415 -> 0.344 m (0.339 with the sit prior measured to the seat's middle, 0.318 with the
-  // Gaussian size prior; over six seeds 0.375 m, 0.368 with either of those).
+  // 0.415 -> 0.337 m (0.339 with the sit prior measured to the seat's middle, 0.318 with the
+  // Gaussian size prior; over six seeds 0.361 m, 0.368 with either of those).
   EXPECT_LT(run.pose3d_m, init.pose3d_m - 0.07);
   EXPECT_LT(run.pose2d_px, init.pose2d_px);      // 12.6 -> 11.1 px
   EXPECT_LT(run.pitch_err_deg, 3.0);             // 1.59
@@ -257,14 +258,14 @@ TEST(RealBench, FromObservationsRunKeepsOrImprovesInit) {
   // 0.160 m, 0.192 with each object counted on its own.
   EXPECT_LT(init.camera_height_err_m, 0.18);
   EXPECT_GT(run.iou3d, all[kWithoutPhysics].iou3d);
-  // Against w/o HOI at this seed the full model has the better pose (0.344 / 0.365 m; a
+  // Against w/o HOI at this seed the full model has the better pose (0.337 / 0.365 m; a
   // tie, 0.318 / 0.317 m, with the Gaussian size prior); over six seeds too
-  // (FromObservationsOverSixNoiseSeeds: 0.375 / 0.385 m).
+  // (FromObservationsOverSixNoiseSeeds: 0.361 / 0.385 m).
   EXPECT_LT(run.pose3d_m, all[kWithoutHoi].pose3d_m - 0.01);
   EXPECT_LT(run.pose3d_m, all[kWithoutPhysics].pose3d_m);
   // Known shortfalls, strict: run gives up 0.9 points of 2D IoU to the priors and physics
-  // (0.907 -> 0.899; 0.889 with the Gaussian size prior); people stand +0.172 m too far at
-  // this seed (+0.133 with the Gaussian size prior, +0.225 over six with the Student-t and
+  // (0.907 -> 0.903; 0.889 with the Gaussian size prior); people stand +0.165 m too far at
+  // this seed (+0.133 with the Gaussian size prior, +0.207 over six with the Student-t and
   // +0.212 with the Gaussian; init +0.303; +0.087 before init detected the actions ahead
   // of the camera, +0.399 with an adult's stature prior), as the camera is placed 0.15 m
   // too high: i3DB's furniture stands 0.87 of SUN RGB-D's heights over the floor its

@@ -58,7 +58,8 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
   // of each) with the category table from SUN RGB-D and i3DB (2026-12-18) and the sit prior
   // measured to the seat's place under the pelvis (2026-12-22), its people at the stature
   // measured on i3DB's skeletons (2026-12-24), sitters placed by the sit prior measured to
-  // the seat's front (2026-12-25). The default
+  // the seat's front and at tables by the sit_at prior measured to the table's near edge
+  // (2026-12-25). The default
   // world draws from the model's own tables, so this value changes, rightly, when
   // data/categories.json, data/hoi_priors.json or the pose library change: re-measure
   // docs/benchmark.md then and pin the new value. Nothing else may move it.
@@ -68,7 +69,7 @@ TEST(SynthWorld, DefaultWorldScenesStayAsPublished) {
     const SynthScene s = generate_scene(SynthOptions{}, i);
     h = fnv1a(fnv1a(fnv1a(h, s.truth_text), s.observations_text), s.initial_text);
   }
-  EXPECT_EQ(h, 0xb9e97673a5bae285ULL);
+  EXPECT_EQ(h, 0xef4b7c95aaf1aac2ULL);
   // A few values of scene_000001, to see what moved when the checksum does.
   const Scene t = generate_scene(SynthOptions{}, 0).truth;
   EXPECT_DOUBLE_EQ(t.layout->size.x(), 5.391152071344862);

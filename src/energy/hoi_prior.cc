@@ -94,6 +94,20 @@ Vec3 HoiPrior::seat_front(const YawBox& box, const Vec3& middle, double person_y
   return middle + half * normal;
 }
 
+Vec3 HoiPrior::table_edge(const YawBox& box, double person_yaw, Vec3* along, double* reach) {
+  double s, c, fs, fc;
+  cached_sincos(box.yaw, &s, &c);
+  cached_sincos(person_yaw, &fs, &fc);
+  const Vec3 ex(c, s, 0), ey(-s, c, 0), facing(fc, fs, 0);
+  const double sx = 0.5 * std::abs(box.size.x()), sy = 0.5 * std::abs(box.size.y());
+  const bool x_side = std::abs(ex.dot(facing)) >= std::abs(ey.dot(facing));
+  Vec3 normal = x_side ? ex : ey;
+  if (normal.dot(facing) > 0) normal = -normal;  // toward the person, who faces the table
+  *along = x_side ? ey : ex;
+  *reach = std::max((x_side ? sy : sx) - kSeatHalfWidthM, 0.0);
+  return Vec3(box.center.x(), box.center.y(), box.top_z()) + (x_side ? sx : sy) * normal;
+}
+
 YawBox HoiPrior::placed_at_anchor(YawBox box, const Vec3& anchor_point, double seat_height_fraction,
                                   const Joints3& joints, double yaw) const {
   // anchor_for moves with the box but for the slide along a long seat, which the shift can
@@ -106,10 +120,15 @@ YawBox HoiPrior::placed_at_anchor(YawBox box, const Vec3& anchor_point, double s
 Vec3 HoiPrior::anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints,
                           double yaw) const {
   if (anchor == Anchor::kCenter) return box.center;
-  const Vec3 seat = anchor_of(box, seat_height_fraction);
-  const Vec3 middle = anchor == Anchor::kSeatFront ? seat_front(box, seat, yaw) : seat;
-  Vec3 axis;
-  const double reach = seat_reach(box, &axis);
+  Vec3 middle, axis;
+  double reach;
+  if (anchor == Anchor::kTableEdge) {
+    middle = table_edge(box, yaw, &axis, &reach);
+  } else {
+    const Vec3 seat = anchor_of(box, seat_height_fraction);
+    middle = anchor == Anchor::kSeatFront ? seat_front(box, seat, yaw) : seat;
+    reach = seat_reach(box, &axis);
+  }
   if (!(reach > 0)) return middle;
   // The offset is o0 + t u in the person frame; its energy, a quadratic in t, is least at
   // t = -u' I (o0 - mean) / (u' I u), clamped to the seat.
@@ -170,10 +189,11 @@ HoiPriors HoiPriors::from_json(const nlohmann::json& doc) {
       if (p.key_joints.empty()) fail(path + "/key_joints", "empty");
       p.nearest = entry.value("combine", std::string("mean")) == "nearest";
       const std::string anchor = entry.value("anchor", std::string("center"));
-      if (anchor != "center" && anchor != "seat" && anchor != "seat_front")
-        fail(path + "/anchor", "must be \"center\", \"seat\" or \"seat_front\"");
+      if (anchor != "center" && anchor != "seat" && anchor != "seat_front" && anchor != "table_edge")
+        fail(path + "/anchor", "must be \"center\", \"seat\", \"seat_front\" or \"table_edge\"");
       p.anchor = anchor == "seat"         ? HoiPrior::Anchor::kSeat
                  : anchor == "seat_front" ? HoiPrior::Anchor::kSeatFront
+                 : anchor == "table_edge" ? HoiPrior::Anchor::kTableEdge
                                           : HoiPrior::Anchor::kCenter;
       const auto mean = entry.at("mean_m").get<std::vector<double>>();
       const auto cov = entry.at("cov_m2").get<std::vector<std::vector<double>>>();
@@ -210,6 +230,7 @@ std::string HoiPriors::to_json_text() const {
     e["combine"] = p.nearest ? "nearest" : "mean";
     e["anchor"] = p.anchor == HoiPrior::Anchor::kSeat        ? "seat"
                   : p.anchor == HoiPrior::Anchor::kSeatFront ? "seat_front"
+                  : p.anchor == HoiPrior::Anchor::kTableEdge ? "table_edge"
                                                              : "center";
     e["mean_m"] = {p.mean_m.x(), p.mean_m.y(), p.mean_m.z()};
     nlohmann::json cov = nlohmann::json::array();

@@ -34,7 +34,11 @@ struct HoiPrior {
   // sitter's knees are at a seat's front, so the pelvis sits about a thigh behind it,
   // whatever the box holds behind the sitter (a backrest, cushions: i3DB's couch sitters
   // sit 0.18-0.29 m ahead of its centre, its armchair sitter 0.09 m behind).
-  enum class Anchor { kCenter, kSeat, kSeatFront };
+  // kTableEdge ("table_edge"): the middle of the table top's edge nearest the person (see
+  // table_edge), moved along that edge to the place sat at: one sits at a desk, a dining
+  // table or a counter with the belly a hand from its edge and the top at elbow height,
+  // however deep the table, where its centre lies 0.3 m further for every 0.6 m of depth.
+  enum class Anchor { kCenter, kSeat, kSeatFront, kTableEdge };
   Anchor anchor = Anchor::kCenter;
   Mat3 cov_m2 = Mat3::Identity() * 0.01;
   std::vector<std::string> categories;  // object categories the action pairs with
@@ -45,18 +49,19 @@ struct HoiPrior {
   void finalize();
 
   // The anchor point of a box (world frame, metres) before any person is considered:
-  // the centre (kCenter) or the seat's middle (the seat anchors); seat_height_fraction as
-  // in ObjectObservation.
+  // the centre (kCenter, kTableEdge) or the seat's middle (the seat anchors);
+  // seat_height_fraction as in ObjectObservation.
   Vec3 anchor_of(const YawBox& box, double seat_height_fraction) const {
-    if (anchor == Anchor::kCenter) return box.center;
+    if (anchor == Anchor::kCenter || anchor == Anchor::kTableEdge) return box.center;
     return Vec3(box.center.x(), box.center.y(), box.bottom_z() + seat_height_fraction * box.size.z());
   }
   // The anchor point for one person (world frame, metres): for kSeat, anchor_of's point
   // moved along the seat's long axis, within seat_reach of its middle, to where this
   // person's energy is least (a sofa seats three, a bench a row: a sitter at one end is
   // not pulled to the middle, nor the sofa to the sitter); for kSeatFront the same from
-  // seat_front's point. Seat priors take the mean of their key joints. For kCenter, the
-  // box centre.
+  // seat_front's point; for kTableEdge, table_edge's point moved along that edge within
+  // its reach. These priors take the mean of their key joints. For kCenter, the box
+  // centre.
   Vec3 anchor_for(const YawBox& box, double seat_height_fraction, const Joints3& joints_in_world,
                   double person_yaw) const;
   // The seat's long horizontal axis (world frame, unit) and how far along it from the
@@ -73,6 +78,11 @@ struct HoiPrior {
   // across a sofa; on a seat of one place, of the four sides the one whose outward normal
   // is nearest the facing.
   static Vec3 seat_front(const YawBox& box, const Vec3& middle, double person_yaw);
+  // The middle of the edge of `box`'s top (world frame) nearest a person facing
+  // `person_yaw` toward it: of the four sides, the one whose outward normal is most
+  // opposed to the facing. *along: that edge's direction (unit); *reach: how far along it
+  // from its middle one may sit, half its length less kSeatHalfWidthM (at least 0).
+  static Vec3 table_edge(const YawBox& box, double person_yaw, Vec3* along, double* reach);
   // Half the width of one place on a seat (m): a sofa cushion is 0.5-0.65 m wide.
   static constexpr double kSeatHalfWidthM = 0.3;
   // `box` moved so that its anchor point for this person (anchor_for) is `anchor_point`

@@ -230,6 +230,8 @@ int settle_on_supports(const Problem& problem, const InferOptions& options, Ener
 
 namespace {
 
+constexpr double kTopDownOverlapFraction = 0.1;
+
 // Horizontal distance (m) from `point` to the footprint of `box`; 0 over it.
 double footprint_distance(const YawBox& box, const Vec3& point) {
   const double c = std::cos(box.yaw), s = std::sin(box.yaw);
@@ -274,6 +276,13 @@ int match_interactions(const SceneState& state, const InferOptions& options,
                                : footprint_distance(state.objects[i], best);
         if (gap > options.hoi_match_radius_m) continue;
         const double k = prior.energy(g.joints, g.pose.yaw, anchor);
+        // A table one could not sit at (its top at knee height, a coffee table's, where a
+        // desk's is at the elbow) scores beyond the robust factor's cap: matched, it would
+        // still pull near the cap, raising the top toward the elbow (and, to keep its
+        // image, the whole box away from the camera).
+        if (prior.anchor == HoiPrior::Anchor::kTableEdge && problem->hoi_outlier_nats > 0 &&
+            k - prior.log_normalizer > problem->hoi_outlier_nats)
+          continue;
         candidates.push_back({k, h, action, i});
       }
     }
@@ -324,6 +333,15 @@ std::vector<TopDownObject> sample_top_down(const InferOptions& options, const Ho
       box.yaw = g.pose.yaw;
       box = priors[action].placed_at_anchor(box, priors[action].best_anchor(g.joints, g.pose.yaw),
                                             obs.seat_height_fraction, g.joints, g.pose.yaw);
+      // Where a detected object already stands the detector saw what is there: a made
+      // object taking a tenth of its volume from one would be a second thing in one place
+      // (a desk made in front of a sofa's sitter, inside the coffee table the sitter does
+      // not sit at).
+      bool taken = false;
+      const double volume = box.size.prod();
+      for (int i = 0; i < problem->num_objects() && !taken; ++i)
+        taken = intersection_volume(box, state->objects[i]) > kTopDownOverlapFraction * volume;
+      if (taken) continue;
       obs.score = problem->humans[h].actions[a];
       // Objects come before humans in the node numbering; appending an object shifts
       // the human nodes, which is why the caller rebinds and re-chooses support next.

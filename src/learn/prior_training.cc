@@ -273,8 +273,9 @@ PriorTrainingResult train_priors(const PriorTrainingOptions& o) {
         "energy/hoi_prior.h) in the person frame (+x forward, +y left, +z up, metres). sit: measured on i3DB ("
      << out.sit.frames.size() << " frames, " << out.sit.episodes << " seat visits";
   for (const std::string& r : out.recordings) hp << ", " << r;
-  hp << ") by holistic train priors. sit_at, read, call, hold, use_laptop: hand-set (holistic 0.1, typical furniture "
-        "heights and the skeleton's reach); ../shared/data has no real 3D data of them.";
+  hp << ") by holistic train priors. sit_at (to the table top's nearest edge, anchor \"table_edge\"), read, call, "
+        "hold, use_laptop: hand-set (holistic 0.1, typical furniture heights and the skeleton's reach); "
+        "../shared/data has no real 3D data of them.";
   h["provenance"] = hp.str();
   {
     ojson st, prov, per = ojson::object(), frames = ojson::object();

@@ -86,9 +86,11 @@ Scene make_office_scene(const OfficeSceneOptions& opt) {
   SceneHuman sitter = make_human("h1", true, kUseLaptop, pelvis_on(*chair.box3d, chair.label), yaw,
                                  {{"sit", 0.95}, {"sit_at", 0.8}, {"use_laptop", 0.9}});
   const Joints3 j = sitter.pose->joints_in_world();
+  // The sit_at prior's offset reaches the desk top's near edge (HoiPrior::table_edge).
   SceneObject desk = make_object("desk1", "desk",
                                  sitter.pose->pelvis_in_world + rotate_z(priors[kSitAt].mean_m, yaw),
                                  yaw + M_PI / 2);
+  desk.box3d->center += 0.5 * desk.box3d->size.y() * Vec3(std::cos(yaw), std::sin(yaw), 0);
   rest_on(&desk, floor);
   const Vec3 wrists = 0.5 * (j[kLeftWrist] + j[kRightWrist]);
   SceneObject laptop = make_object("laptop1", "laptop", wrists + rotate_z(priors[kUseLaptop].mean_m, yaw),

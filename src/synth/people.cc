@@ -279,7 +279,8 @@ bool RoomBuilder::add_person(int k) {
       c += 0.5 * d.dot(priors[kSit].information * d);
     }
     if (table >= 0) {
-      const Vec3 d = person_offset(p, kPelvis, -1, scene_.objects[table].box3d->center) - at_target;
+      const Vec3 anchor = priors[kSitAt].anchor_for(*scene_.objects[table].box3d, 1.0, p.joints_in_world(), p.yaw);
+      const Vec3 d = person_offset(p, kPelvis, -1, anchor) - at_target;
       c += 0.5 * d.dot(priors[kSitAt].information * d);
     }
     return c;

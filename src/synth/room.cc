@@ -256,9 +256,10 @@ void RoomBuilder::place_on_wall(const std::string& label) {
 
 bool RoomBuilder::place_chair_at(int table, double side_offset, bool front_side) {
   const YawBox t = *scene_.objects[table].box3d;
-  // The sitter faces the table across its depth at a distance drawn from the sit_at
-  // prior, the chair under them by the sit prior; both then move back together until the
-  // chair clears the table top (the physics part of the argmin).
+  // The sitter faces the table across its depth at a distance from its near edge drawn
+  // from the sit_at prior (HoiPrior::Anchor::kTableEdge), the chair under them by the sit
+  // prior; both then move back together until the chair clears the table top (the
+  // physics part of the argmin).
   const HoiPriors& priors = HoiPriors::builtin();
   const double facing = t.yaw + (front_side ? -M_PI / 2 : M_PI / 2);
   const Vec3 f(std::cos(facing), std::sin(facing), 0);
@@ -268,7 +269,7 @@ bool RoomBuilder::place_chair_at(int table, double side_offset, bool front_side)
   const double d0 = priors[kSitAt].mean_m.x() +
                     options_.hoi_spread * std::sqrt(priors[kSitAt].cov_m2(0, 0)) * clipped_normal(rng_);
   for (double d = d0; d < d0 + 0.6; d += 0.02) {
-    const Vec3 pelvis = t.center + lateral - f * d;
+    const Vec3 pelvis = t.center + lateral - f * (0.5 * t.size.y() + d);
     // The sit prior's offset reaches the chair's front (HoiPrior::Anchor::kSeatFront),
     // its +x side, which faces the table.
     const Vec3 front = pelvis + f * priors[kSit].mean_m.x();
