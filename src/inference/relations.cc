@@ -269,8 +269,9 @@ int match_interactions(const SceneState& state, const InferOptions& options,
         if (!categories.takes_part_in(problem->objects[i].category, action_name(a))) continue;
         const Vec3 anchor =
             prior.anchor_for(state.objects[i], problem->objects[i].seat_height_fraction, g.joints, g.pose.yaw);
-        // A seat is near when the prior's point lies near its footprint: a seat's anchor
-        // moves with its yaw (the side one faces), which a start from 2D may have wrong.
+        // A seat or a table is near when the prior's point lies near its footprint: their
+        // anchors move with their yaw (the side one faces), which a start from 2D may
+        // have wrong.
         const double gap = prior.anchor == HoiPrior::Anchor::kCenter
                                ? (anchor - best).norm()
                                : footprint_distance(state.objects[i], best);
