@@ -38,8 +38,11 @@ SynthOptions shifted_options() {
   return o;
 }
 
+// 40, not 30: laptops are rarer in the shifted world (12 of its first 200 scenes), and
+// the checks want every interaction seen (with its own sitting offsets, 2026-12-25, its
+// first 30 scenes have none).
 const std::vector<SynthScene>& shifted_scenes() {
-  static const std::vector<SynthScene> s = scenes(30, shifted_options());
+  static const std::vector<SynthScene> s = scenes(40, shifted_options());
   return s;
 }
 

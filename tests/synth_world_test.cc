@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "energy/hoi_prior.h"
 #include "energy/prior.h"
 #include "init/pose_library.h"
 #include "scene/categories.h"
@@ -89,6 +90,9 @@ struct WorldFigures {
   std::vector<double> stature_m;          // standing people: head top to sole
   double library_distance_m = 0;          // standing and sitting people: mean joint distance
                                           // to init's template of their actions (size-normalised)
+  // Sitters: the forward offset (person frame, m) from the pelvis to the sit prior's
+  // anchor on their seat (its front) and to the sit_at prior's on their table (its edge).
+  std::vector<double> seat_forward_m, table_forward_m;
 };
 
 double mean(const std::vector<double>& v) {
@@ -123,6 +127,17 @@ WorldFigures world_figures(const SynthOptions& options, int n) {
       if (c.small) continue;
       f.size_prior_nats += PriorTerm::size_energy(o.box3d->size, c.size_mean_m, c.size_std_m);
       ++furniture;
+    }
+    const HoiPriors& priors = HoiPriors::builtin();
+    for (const HoiRelation& r : s.hoi) {
+      const Action a = *parse_action(r.action);
+      if (a != kSit && a != kSitAt) continue;
+      const HumanPose& p = *s.humans[s.find_human(r.human)].pose;
+      const SceneObject& o = s.objects[s.find_object(r.object)];
+      const Vec3 anchor =
+          priors[a].anchor_for(*o.box3d, cats[o.category].seat_height_fraction, p.joints_in_world(), p.yaw);
+      const Vec3 d = anchor - p.pelvis_in_world;
+      (a == kSit ? f.seat_forward_m : f.table_forward_m).push_back(std::cos(p.yaw) * d.x() + std::sin(p.yaw) * d.y());
     }
     for (const SceneHuman& h : s.humans) {
       const bool sitting = h.actions.count("sit") > 0, standing = h.actions.count("stand") > 0;
@@ -195,6 +210,24 @@ TEST(SynthWorld, ShiftedWorldIsNotTheModelsPriors) {
             *std::min_element(def.stature_m.begin(), def.stature_m.end()) - 0.03);
   EXPECT_LT(def.library_distance_m, 0.03);
   EXPECT_GT(sh.library_distance_m, 2.5 * def.library_distance_m);
+  // Where people sit: the default world's sitters at the model's priors' offsets (their
+  // means, half their spread; chairs pushed back until they clear their table); the
+  // shifted world's at its own (synth/world.h: 0.22 m behind the seat's front, 0.38 m
+  // behind the table's edge, against the model's 0.278 and 0.30 m), and spread wider.
+  const HoiPriors& priors = HoiPriors::builtin();
+  const double seat_mean = priors[kSit].mean_m.x(), table_mean = priors[kSitAt].mean_m.x();
+  EXPECT_NEAR(mean(def.seat_forward_m), seat_mean, 0.02);
+  EXPECT_NEAR(mean(def.table_forward_m), table_mean, 0.03);
+  EXPECT_LT(mean(sh.seat_forward_m), seat_mean - 0.03);
+  EXPECT_GT(mean(sh.table_forward_m), table_mean + 0.05);
+  EXPECT_GT(stddev(sh.seat_forward_m), 1.4 * stddev(def.seat_forward_m));
+  EXPECT_GT(stddev(sh.table_forward_m), 1.4 * stddev(def.table_forward_m));
+  std::printf("[sitters, default | shifted] pelvis to the seat's front %.3f +- %.3f | %.3f +- %.3f m (%zu | %zu); "
+              "to the table's edge %.3f +- %.3f | %.3f +- %.3f m (%zu | %zu)\n",
+              mean(def.seat_forward_m), stddev(def.seat_forward_m), mean(sh.seat_forward_m), stddev(sh.seat_forward_m),
+              def.seat_forward_m.size(), sh.seat_forward_m.size(), mean(def.table_forward_m),
+              stddev(def.table_forward_m), mean(sh.table_forward_m), stddev(sh.table_forward_m),
+              def.table_forward_m.size(), sh.table_forward_m.size());
 }
 
 TEST(SynthWorld, ShiftedWorldHasItsOwnSizeForEveryCategoryItPlaces) {

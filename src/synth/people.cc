@@ -258,11 +258,13 @@ bool RoomBuilder::add_person(int k) {
       const Vec3 d = t.center - seat_place;
       base_yaw = std::atan2(d.y(), d.x());
       at_target = draw_offset(priors[kSitAt], options_.hoi_spread, rng_);
+      if (shifted) at_target.x() = draw_shifted_table_gap_m(rng_);
     }
     base_yaw += 0.05 * clipped_normal(rng_);
     // The sit prior measures to the front of the seat (HoiPrior::Anchor::kSeatFront).
     seat_place = HoiPrior::seat_front(s, seat_place, base_yaw);
     sit_target = draw_offset(priors[kSit], options_.hoi_spread, rng_);
+    if (shifted) sit_target.x() = draw_shifted_seat_depth_m(rng_);
     base_pelvis = seat_place - rotate_z(sit_target, base_yaw);
     // Default world: unscaled offsets, as a document keeps world joints only and reads
     // back with scale 1, so the seat drop and ankle height are what the scale-1 reading of

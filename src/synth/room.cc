@@ -266,8 +266,10 @@ bool RoomBuilder::place_chair_at(int table, double side_offset, bool front_side)
   const Vec3 lateral = rotate_z(Vec3(1, 0, 0), t.yaw) * side_offset;
   const Vec3 size = sample_size("chair");
   const double yaw = facing + 0.1 * clipped_normal(rng_);
-  const double d0 = priors[kSitAt].mean_m.x() +
-                    options_.hoi_spread * std::sqrt(priors[kSitAt].cov_m2(0, 0)) * clipped_normal(rng_);
+  const double d0 = options_.world == SynthWorld::kShifted
+                        ? draw_shifted_table_gap_m(rng_)
+                        : priors[kSitAt].mean_m.x() +
+                              options_.hoi_spread * std::sqrt(priors[kSitAt].cov_m2(0, 0)) * clipped_normal(rng_);
   for (double d = d0; d < d0 + 0.6; d += 0.02) {
     const Vec3 pelvis = t.center + lateral - f * (0.5 * t.size.y() + d);
     // The sit prior's offset reaches the chair's front (HoiPrior::Anchor::kSeatFront),

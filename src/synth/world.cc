@@ -122,6 +122,9 @@ double draw_shifted_seat_height(const std::string& label, double box_height_m, R
   return box_height_m;
 }
 
+double draw_shifted_seat_depth_m(Rng& rng) { return 0.22 + 0.10 * clipped_normal(rng); }
+double draw_shifted_table_gap_m(Rng& rng) { return 0.38 + 0.10 * clipped_normal(rng); }
+
 CameraDraw draw_shifted_camera(Rng& rng) {
   // Heights against the model's prior N(1.3, 0.4) m and the default mode's U(1.0, 1.8):
   // 40 % low recordings (i3DB's cameras stand about 1.0 m high; issue 10's frame: 0.97 m,

@@ -46,6 +46,15 @@ Vec3 draw_shifted_size(const ShiftedSize& row, Rng& rng);
 // its back's height), stools and benches at their top.
 double draw_shifted_seat_height(const std::string& label, double box_height_m, Rng& rng);
 
+// Where people sit, against the model's interaction priors (data/hoi_priors.json): the
+// pelvis behind the seat's front (the side faced), from perched forward to leaning back,
+// 0.22 +- 0.10 m (the model's prior: 0.278 +- 0.094 m, measured on i3DB; its four seat
+// visits span 0.19-0.34 m); behind a
+// table top's near edge, a chair pushed back from a desk or drawn up to it, 0.38 +- 0.10
+// m (the model's: 0.30 +- 0.10 m, hand-set). Clipped at 2 std.
+double draw_shifted_seat_depth_m(Rng& rng);
+double draw_shifted_table_gap_m(Rng& rng);
+
 struct CameraDraw {
   double height_m, pitch_rad, roll_rad;
 };
