@@ -71,41 +71,49 @@ Vec3 HoiPrior::seat_place_toward(const YawBox& box, const Vec3& middle, const Ve
   return middle + std::clamp(axis.dot(point - middle), -reach, reach) * axis;
 }
 
-Vec3 HoiPrior::seat_front(const YawBox& box, const Vec3& middle, double person_yaw) {
-  double s, c, fs, fc;
+namespace {
+
+// A side of a box: its outward normal (world, horizontal unit), half the box's extent
+// along that normal, the side's own direction and half its length.
+struct BoxSide {
+  Vec3 normal, along;
+  double half_depth, half_length;
+};
+
+// Of the box's four sides (of its two long sides when `long_sides`), the one whose
+// outward normal is nearest the horizontal unit `direction`.
+BoxSide side_toward(const YawBox& box, const Vec3& direction, bool long_sides) {
+  double s, c;
   cached_sincos(box.yaw, &s, &c);
-  cached_sincos(person_yaw, &fs, &fc);
-  const Vec3 ex(c, s, 0), ey(-s, c, 0), facing(fc, fs, 0);
+  const Vec3 ex(c, s, 0), ey(-s, c, 0);
   const double sx = 0.5 * std::abs(box.size.x()), sy = 0.5 * std::abs(box.size.y());
+  // A long side runs along the longer axis, so its normal is the other one.
+  const bool x_side = long_sides ? sx < sy : std::abs(ex.dot(direction)) >= std::abs(ey.dot(direction));
+  BoxSide side{x_side ? ex : ey, x_side ? ey : ex, x_side ? sx : sy, x_side ? sy : sx};
+  if (side.normal.dot(direction) < 0) side.normal = -side.normal;
+  return side;
+}
+
+Vec3 facing_of(double person_yaw) {
+  double s, c;
+  cached_sincos(person_yaw, &s, &c);
+  return Vec3(c, s, 0);
+}
+
+}  // namespace
+
+Vec3 HoiPrior::seat_front(const YawBox& box, const Vec3& middle, double person_yaw) {
   Vec3 axis;
-  Vec3 normal;
-  double half;
-  if (seat_reach(box, &axis) > 0) {
-    // seat_reach's long axis is x when x is the longer side: the front is then a y side.
-    const bool along_x = sx >= sy;
-    normal = along_x ? ey : ex;
-    half = along_x ? sy : sx;
-  } else {
-    const bool x_side = std::abs(ex.dot(facing)) >= std::abs(ey.dot(facing));
-    normal = x_side ? ex : ey;
-    half = x_side ? sx : sy;
-  }
-  if (normal.dot(facing) < 0) normal = -normal;
-  return middle + half * normal;
+  const BoxSide side = side_toward(box, facing_of(person_yaw), seat_reach(box, &axis) > 0);
+  return middle + side.half_depth * side.normal;
 }
 
 Vec3 HoiPrior::table_edge(const YawBox& box, double person_yaw, Vec3* along, double* reach) {
-  double s, c, fs, fc;
-  cached_sincos(box.yaw, &s, &c);
-  cached_sincos(person_yaw, &fs, &fc);
-  const Vec3 ex(c, s, 0), ey(-s, c, 0), facing(fc, fs, 0);
-  const double sx = 0.5 * std::abs(box.size.x()), sy = 0.5 * std::abs(box.size.y());
-  const bool x_side = std::abs(ex.dot(facing)) >= std::abs(ey.dot(facing));
-  Vec3 normal = x_side ? ex : ey;
-  if (normal.dot(facing) > 0) normal = -normal;  // toward the person, who faces the table
-  *along = x_side ? ey : ex;
-  *reach = std::max((x_side ? sy : sx) - kSeatHalfWidthM, 0.0);
-  return Vec3(box.center.x(), box.center.y(), box.top_z()) + (x_side ? sx : sy) * normal;
+  // The person faces the table, so its near side faces back toward them.
+  const BoxSide side = side_toward(box, -facing_of(person_yaw), false);
+  *along = side.along;
+  *reach = std::max(side.half_length - kSeatHalfWidthM, 0.0);
+  return Vec3(box.center.x(), box.center.y(), box.top_z()) + side.half_depth * side.normal;
 }
 
 YawBox HoiPrior::placed_at_anchor(YawBox box, const Vec3& anchor_point, double seat_height_fraction,
