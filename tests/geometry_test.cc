@@ -216,6 +216,18 @@ TEST(Box, CornerOrderYaw90) {
   EXPECT_GT(signed_area(b.footprint()), 0.0);
 }
 
+// By hand: a 2 x 1 m footprint turned 90 degrees at (1, 1) spans x 0.5..1.5, y 0..2.
+// Any height counts; inside it the distance is 0, and every point of the footprint
+// polygon's own boundary is at 0 too.
+TEST(Box, FootprintDistance) {
+  const YawBox b{Vec3(1, 1, 1), Vec3(2, 1, 1), kPi / 2};
+  EXPECT_NEAR(b.footprint_distance(Vec3(1.2, 1.5, 9)), 0.0, 1e-12);
+  EXPECT_NEAR(b.footprint_distance(Vec3(2.5, 1.0, 0)), 1.0, 1e-12);    // beyond x = 1.5
+  EXPECT_NEAR(b.footprint_distance(Vec3(1.0, -0.3, 0)), 0.3, 1e-12);   // below y = 0
+  EXPECT_NEAR(b.footprint_distance(Vec3(1.8, 2.4, 0)), 0.5, 1e-12);    // off the corner (1.5, 2): 0.3, 0.4
+  for (const Vec3& c : b.corners()) EXPECT_NEAR(b.footprint_distance(c), 0.0, 1e-12);
+}
+
 TEST(Box, Contains) {
   const YawBox b{Vec3(1, 1, 1), Vec3(2, 1, 1), kPi / 2};
   for (const Vec3& c : b.corners()) EXPECT_TRUE(b.contains(c));

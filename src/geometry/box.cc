@@ -51,6 +51,15 @@ ConvexPolygon YawBox::footprint() const {
   return p;
 }
 
+double YawBox::footprint_distance(const Vec3& point_in_world) const {
+  const Vec3 d = point_in_world - center;
+  double c, s;
+  cached_sincos(yaw, &s, &c);
+  const double x = std::abs(c * d.x() + s * d.y()) - 0.5 * std::abs(size.x());
+  const double y = std::abs(-s * d.x() + c * d.y()) - 0.5 * std::abs(size.y());
+  return std::hypot(std::max(x, 0.0), std::max(y, 0.0));
+}
+
 bool YawBox::contains(const Vec3& point_in_world) const {
   // Absorbs rounding so that the box's own corners count as inside.
   constexpr double kTol = 1e-9;

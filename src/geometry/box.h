@@ -29,6 +29,8 @@ struct YawBox {
   ConvexPolygon footprint() const;
   // True when the world point lies inside or on the box.
   bool contains(const Vec3& point_in_world) const;
+  // Horizontal distance (m) from the world point to the footprint; 0 over it.
+  double footprint_distance(const Vec3& point_in_world) const;
 };
 
 // Area (m^2) of the intersection of the two footprints in the xy-plane.

@@ -232,15 +232,6 @@ namespace {
 
 constexpr double kTopDownOverlapFraction = 0.1;
 
-// Horizontal distance (m) from `point` to the footprint of `box`; 0 over it.
-double footprint_distance(const YawBox& box, const Vec3& point) {
-  const double c = std::cos(box.yaw), s = std::sin(box.yaw);
-  const Vec3 d = point - box.center;
-  const double x = std::abs(c * d.x() + s * d.y()) - 0.5 * std::abs(box.size.x());
-  const double y = std::abs(-s * d.x() + c * d.y()) - 0.5 * std::abs(box.size.y());
-  return std::hypot(std::max(x, 0.0), std::max(y, 0.0));
-}
-
 }  // namespace
 
 int match_interactions(const SceneState& state, const InferOptions& options,
@@ -274,7 +265,7 @@ int match_interactions(const SceneState& state, const InferOptions& options,
         // have wrong.
         const double gap = prior.anchor == HoiPrior::Anchor::kCenter
                                ? (anchor - best).norm()
-                               : footprint_distance(state.objects[i], best);
+                               : state.objects[i].footprint_distance(best);
         if (gap > options.hoi_match_radius_m) continue;
         const double k = prior.energy(g.joints, g.pose.yaw, anchor);
         // A table one could not sit at (its top at knee height, a coffee table's, where a
